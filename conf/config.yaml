@@ -1,0 +1,24 @@
+# hoiforge config root. `params.yaml` is this tree composed (`make params`); DVC stages read
+# params.yaml, standalone runs (`python -m stages.NAME key=value`) compose this tree.
+defaults:
+  - task: box_lift
+  - robot: g1
+  - sim: default
+  - scene_check: default
+  - render_dataset: default
+  - profile: default  # last, so a profile overrides any stage's settings
+  - _self_
+  - override hydra/job_logging: stdout
+
+seed: 0
+artifacts_root: artifacts
+
+hydra:
+  output_subdir: null
+  run:
+    dir: .
+  sweep:
+    dir: artifacts/sweeps/${hydra.job.name}
+    subdir: ${hydra.job.override_dirname}
+  job:
+    chdir: false

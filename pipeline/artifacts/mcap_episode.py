@@ -1,0 +1,607 @@
+"""The MCAP episode format: write and read :class:`~pipeline.artifacts.episode.Episode`.
+
+Layout (``docs/artifacts.md`` is the reference):
+
+- ``/tf``: ``foxglove.FrameTransforms`` (protobuf), one message per time step, one transform
+  per body from ``world``; quaternions converted wxyz -> xyzw here and only here.
+- ``/camera/<name>``: ``foxglove.CompressedImage`` (protobuf), PNG or JPEG.
+- numeric streams (``/state/qpos``, ``/action``, ...): JSON messages ``{"t", "data"}`` with a
+  JSON schema per topic; column names in the channel metadata ``names``.
+- events (``/contacts``, ``/skills``, ...): JSON messages ``{"t", "payload"}``.
+- metadata record ``hoiforge.episode`` (one JSON value per key), attachment ``scene.xml``.
+
+Log time = publish time = simulation time in integer nanoseconds. JSON messages also carry
+``t`` as a float, which the reader uses, so stream times round-trip exactly; protobuf
+messages carry only their nanosecond timestamp.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import heapq
+import json
+import os
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any, Literal
+
+import cv2
+import numpy as np
+from foxglove_schemas_protobuf.CompressedImage_pb2 import CompressedImage
+from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
+from google.protobuf.timestamp_pb2 import Timestamp
+from mcap.reader import McapReader, make_reader
+from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
+from mcap_protobuf.schema import build_file_descriptor_set
+
+from pipeline.artifacts import episode as ep
+from pipeline.artifacts.atomic import atomic_path, json_default
+from pipeline.artifacts.errors import ArtifactError, require_file
+
+# Writers stamp this; read from the module at write time (tests patch it to fake a version).
+SCHEMA_VERSION = ep.SCHEMA_VERSION
+PROFILE = "hoiforge"
+META_NAME = "hoiforge.episode"
+SCENE_ATTACHMENT = "scene.xml"
+TF_TOPIC = "/tf"
+KIND_KEY = "hoiforge.kind"  # channel metadata: "stream" | "event" | "transforms" | "image"
+STREAM_SCHEMA = "hoiforge.Stream"
+EVENT_SCHEMA = "hoiforge.Event"
+JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
+
+_MAGIC = b"\x89MCAP0\r\n"
+_COMPRESSION = {
+    "zstd": CompressionType.ZSTD,
+    "lz4": CompressionType.LZ4,
+    "none": CompressionType.NONE,
+}
+_PNG_LEVEL = 1  # PNG is lossless at any level; 1 is several times faster to encode than 9
+
+
+def to_ns(t: float) -> int:
+    """Simulation seconds to the integer nanoseconds used for MCAP log/publish times."""
+    return round(float(t) * 1e9)
+
+
+def stream_json_schema(topic: str, names: list[str]) -> dict[str, Any]:
+    """The JSON schema of the messages of numeric stream ``topic`` with columns ``names``."""
+    return {
+        "$schema": JSON_SCHEMA_DIALECT,
+        "title": f"{STREAM_SCHEMA} {topic}",
+        "type": "object",
+        "properties": {
+            "t": {"type": "number", "description": "simulation time, s"},
+            "data": {
+                "type": "array",
+                "description": "one sample; columns in order: " + ", ".join(names),
+                "prefixItems": [{"type": "number", "title": n} for n in names],
+                "items": False,
+                "minItems": len(names),
+                "maxItems": len(names),
+            },
+        },
+        "required": ["t", "data"],
+        "additionalProperties": False,
+    }
+
+
+def event_json_schema(topic: str) -> dict[str, Any]:
+    """The JSON schema of the messages of event ``topic``."""
+    return {
+        "$schema": JSON_SCHEMA_DIALECT,
+        "title": f"{EVENT_SCHEMA} {topic}",
+        "type": "object",
+        "properties": {
+            "t": {"type": "number", "description": "simulation time, s"},
+            "payload": {"type": "object", "description": "free-form event record"},
+        },
+        "required": ["t", "payload"],
+        "additionalProperties": False,
+    }
+
+
+def _dumps(obj: Any) -> bytes:
+    # Python's float repr round-trips float64 exactly; compact separators keep messages small.
+    return json.dumps(obj, separators=(",", ":"), allow_nan=False, default=json_default).encode()
+
+
+def _timestamp(ns: int) -> Timestamp:
+    return Timestamp(seconds=ns // 1_000_000_000, nanos=ns % 1_000_000_000)
+
+
+class EpisodeWriter:
+    """Streams an episode to an MCAP file, sample by sample; the file appears on success only.
+
+    Use as a context manager. Samples of one topic must come in strictly increasing time
+    (events: non-decreasing); topics may interleave freely. ``meta`` and ``mjcf`` are written
+    on close, so they may be updated while recording (e.g. ``w.meta.extra["success"] = True``).
+
+    Example:
+        >>> with EpisodeWriter(path, meta, mjcf=xml) as w:
+        ...     w.add_stream_sample("/state/qpos", t, qpos, names=joint_names)
+        ...     w.add_transforms_sample(t, body_names, pos, quat_wxyz)
+        ...     w.add_image("head", t, rgb)
+        ...     w.add_event("/contacts", t, {"a": "left_palm", "b": "box"})
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        meta: ep.EpisodeMeta,
+        mjcf: str = "",
+        *,
+        image_format: Literal["png", "jpeg"] = "png",
+        jpeg_quality: int = 90,
+        compression: Literal["zstd", "lz4", "none"] = "zstd",
+        chunk_size: int = 1 << 20,
+    ):
+        if image_format not in ("png", "jpeg"):
+            raise ValueError(f"image_format must be 'png' or 'jpeg', got {image_format!r}")
+        if compression not in _COMPRESSION:
+            raise ValueError(f"compression must be one of {sorted(_COMPRESSION)}")
+        self.path = Path(path)
+        self.meta = meta
+        self.mjcf = mjcf
+        self.image_format = image_format
+        self.jpeg_quality = int(jpeg_quality)
+        self._compression = compression
+        self._chunk_size = chunk_size
+        self._stack: contextlib.ExitStack | None = None
+        self._writer: Writer | None = None
+        self._schemas: dict[tuple[str, str, bytes], int] = {}
+        self._channels: dict[str, int] = {}
+        self._names: dict[str, list[str]] = {}
+        self._last_t: dict[str, float] = {}
+
+    # -- lifecycle ---------------------------------------------------------------------------
+
+    def __enter__(self) -> EpisodeWriter:
+        stack = contextlib.ExitStack()
+        try:
+            tmp = stack.enter_context(atomic_path(self.path))
+            f = stack.enter_context(open(tmp, "wb"))
+            self._writer = Writer(
+                f, chunk_size=self._chunk_size, compression=_COMPRESSION[self._compression]
+            )
+            self._writer.start(profile=PROFILE, library=f"hoiforge {LIBRARY_IDENTIFIER}")
+        except BaseException:
+            # Hand the exception to atomic_path so it discards, rather than commits, the file.
+            if not stack.__exit__(*sys.exc_info()):
+                raise
+        self._stack = stack
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        stack = self._stack
+        if stack is None:
+            return False
+        try:
+            if exc_type is not None:
+                # Passing the exception into atomic_path removes the temporary file.
+                return bool(stack.__exit__(exc_type, exc, tb))
+            with stack:  # an error while finishing also reaches atomic_path: file discarded
+                self._finish()
+            return False
+        finally:
+            self._stack = None
+            self._writer = None
+
+    def _finish(self) -> None:
+        w = self._require_open()
+        fields = self.meta.to_dict()
+        fields["schema_version"] = SCHEMA_VERSION
+        w.add_metadata(
+            META_NAME,
+            {
+                k: json.dumps(v, sort_keys=True, allow_nan=False, default=json_default)
+                for k, v in fields.items()
+            },
+        )
+        if self.mjcf:
+            w.add_attachment(0, 0, SCENE_ATTACHMENT, "application/xml", self.mjcf.encode())
+        w.finish()
+
+    def _require_open(self) -> Writer:
+        if self._writer is None or self._stack is None:
+            raise RuntimeError("EpisodeWriter is not open; use it as a context manager")
+        return self._writer
+
+    # -- registration ------------------------------------------------------------------------
+
+    def _schema(self, name: str, encoding: str, data: bytes) -> int:
+        key = (encoding, name, data)
+        if key not in self._schemas:
+            self._schemas[key] = self._require_open().register_schema(name, encoding, data)
+        return self._schemas[key]
+
+    def _protobuf_schema(self, cls: Any) -> int:
+        fds = build_file_descriptor_set(cls).SerializeToString()
+        return self._schema(cls.DESCRIPTOR.full_name, "protobuf", fds)
+
+    def _channel(self, topic: str, make: Any) -> int:
+        if topic not in self._channels:
+            schema_id, encoding, metadata = make()
+            self._channels[topic] = self._require_open().register_channel(
+                topic, encoding, schema_id, metadata
+            )
+        return self._channels[topic]
+
+    def _check_time(self, topic: str, t: float, strict: bool = True) -> int:
+        t = float(t)
+        if not np.isfinite(t) or t < 0:
+            raise ValueError(f"{topic}: time must be finite and >= 0, got {t!r}")
+        last = self._last_t.get(topic)
+        if last is not None and (t <= last if strict else t < last):
+            raise ValueError(f"{topic}: time {t!r} after {last!r} is not increasing")
+        self._last_t[topic] = t
+        return to_ns(t)
+
+    def _put(self, channel: int, ns: int, data: bytes) -> None:
+        self._require_open().add_message(channel, log_time=ns, data=data, publish_time=ns)
+
+    # -- samples -----------------------------------------------------------------------------
+
+    def add_stream_sample(
+        self, topic: str, t: float, row: Any, names: list[str] | None = None
+    ) -> None:
+        """Adds one sample of a numeric stream.
+
+        Args:
+            topic: Stream topic, e.g. ``/state/qpos``.
+            t: Simulation seconds.
+            row: [D] values (stored as float64, exactly).
+            names: D column names; required with the topic's first sample, checked after.
+        """
+        self._require_open()
+        row = np.asarray(row, dtype=np.float64)
+        if topic not in self._names:
+            ep.check_topic(topic)
+            if names is None:
+                raise ValueError(f"{topic}: the first sample needs the column names")
+            self._names[topic] = [str(n) for n in names]
+        elif names is not None and list(names) != self._names[topic]:
+            raise ValueError(f"{topic}: column names changed mid-episode")
+        cols = self._names[topic]
+        if row.shape != (len(cols),):
+            raise ValueError(f"{topic}: sample shape {row.shape}, expected ({len(cols)},)")
+        ns = self._check_time(topic, t)
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            schema = json.dumps(stream_json_schema(topic, cols)).encode()
+            meta = {KIND_KEY: "stream", "names": json.dumps(cols)}
+            return self._schema(STREAM_SCHEMA, "jsonschema", schema), "json", meta
+
+        channel = self._channel(topic, make)
+        try:
+            data = _dumps({"t": float(t), "data": row.tolist()})
+        except ValueError:
+            msg = f"{topic}: sample at t={t!r} has NaN/inf, which JSON cannot store"
+            raise ValueError(msg) from None
+        self._put(channel, ns, data)
+
+    def add_stream(self, topic: str, stream: ep.Stream) -> None:
+        """Adds every sample of ``stream`` on ``topic``."""
+        for i in range(len(stream)):
+            self.add_stream_sample(topic, stream.t[i], stream.data[i], stream.names)
+
+    def add_transforms_sample(
+        self,
+        t: float,
+        names: list[str],
+        pos: Any,
+        quat_wxyz: Any,
+        parent: str = "world",
+    ) -> None:
+        """Adds the poses of B bodies at time ``t`` as one ``foxglove.FrameTransforms``.
+
+        Args:
+            t: Simulation seconds.
+            names: B body (child frame) names.
+            pos: [B, 3] positions in ``parent``, metres.
+            quat_wxyz: [B, 4] orientations, wxyz (converted to Foxglove's xyzw here).
+            parent: Parent frame id.
+        """
+        self._require_open()
+        pos = np.asarray(pos, dtype=np.float64)
+        quat = np.asarray(quat_wxyz, dtype=np.float64)
+        if pos.shape != (len(names), 3) or quat.shape != (len(names), 4):
+            raise ValueError(
+                f"{TF_TOPIC}: pos {pos.shape} / quat {quat.shape} for {len(names)} bodies"
+            )
+        ns = self._check_time(TF_TOPIC, t)
+        stamp = _timestamp(ns)
+        msg = FrameTransforms()
+        for name, p, q in zip(names, pos.tolist(), quat.tolist(), strict=True):
+            ft = msg.transforms.add()
+            ft.timestamp.CopyFrom(stamp)
+            ft.parent_frame_id = parent
+            ft.child_frame_id = name
+            ft.translation.x, ft.translation.y, ft.translation.z = p
+            ft.rotation.w, ft.rotation.x, ft.rotation.y, ft.rotation.z = q
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            return self._protobuf_schema(FrameTransforms), "protobuf", {KIND_KEY: "transforms"}
+
+        self._put(self._channel(TF_TOPIC, make), ns, msg.SerializeToString())
+
+    def add_transforms(self, transforms: ep.TransformStream) -> None:
+        """Adds every time step of ``transforms``."""
+        for i in range(len(transforms)):
+            self.add_transforms_sample(
+                transforms.t[i],
+                transforms.names,
+                transforms.pos[i],
+                transforms.quat_wxyz[i],
+                transforms.parent,
+            )
+
+    def add_image(self, camera: str, t: float, frame: np.ndarray) -> None:
+        """Adds one RGB uint8 [H, W, 3] frame of ``camera``, encoded as PNG or JPEG."""
+        self._require_open()
+        frame = np.asarray(frame)
+        if frame.dtype != np.uint8 or frame.ndim != 3 or frame.shape[2] != 3:
+            raise ValueError(
+                f"camera {camera}: frame must be uint8 [H, W, 3], got {frame.dtype} {frame.shape}"
+            )
+        topic = ep.camera_topic(camera)
+        ns = self._check_time(topic, t)
+        bgr = cv2.cvtColor(frame, cv2.COLOR_RGB2BGR)  # OpenCV codecs expect BGR
+        if self.image_format == "png":
+            ok, buf = cv2.imencode(".png", bgr, [cv2.IMWRITE_PNG_COMPRESSION, _PNG_LEVEL])
+        else:
+            ok, buf = cv2.imencode(".jpg", bgr, [cv2.IMWRITE_JPEG_QUALITY, self.jpeg_quality])
+        if not ok:
+            raise ValueError(f"camera {camera}: {self.image_format} encoding failed")
+        msg = CompressedImage(
+            timestamp=_timestamp(ns), frame_id=camera, data=buf.tobytes(), format=self.image_format
+        )
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            return self._protobuf_schema(CompressedImage), "protobuf", {KIND_KEY: "image"}
+
+        self._put(self._channel(topic, make), ns, msg.SerializeToString())
+
+    def add_images(self, camera: str, images: ep.ImageStream) -> None:
+        """Adds every frame of ``images`` as camera ``camera``."""
+        for i in range(len(images)):
+            self.add_image(camera, images.t[i], images.frames[i])
+
+    def add_event(self, topic: str, t: float, payload: dict[str, Any]) -> None:
+        """Adds a JSON event (times on one topic must not decrease)."""
+        self._require_open()
+        ep.check_topic(topic)
+        if topic in self._names:
+            raise ValueError(f"topic {topic!r} is a numeric stream, not an event topic")
+        ns = self._check_time(topic, t, strict=False)
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            schema = json.dumps(event_json_schema(topic)).encode()
+            return self._schema(EVENT_SCHEMA, "jsonschema", schema), "json", {KIND_KEY: "event"}
+
+        channel = self._channel(topic, make)
+        try:
+            data = _dumps({"t": float(t), "payload": payload})
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"{topic}: event payload at t={t!r} is not JSON: {e}") from e
+        self._put(channel, ns, data)
+
+
+def _timeline(k: int, times: np.ndarray) -> Iterator[tuple[float, int, int]]:
+    return ((float(t), k, i) for i, t in enumerate(times.tolist()))
+
+
+def write_episode(
+    path: str | os.PathLike[str],
+    episode: ep.Episode,
+    image_format: Literal["png", "jpeg"] = "png",
+    jpeg_quality: int = 90,
+    compression: Literal["zstd", "lz4", "none"] = "zstd",
+) -> Path:
+    """Writes ``episode`` to ``path`` atomically, messages interleaved in time order.
+
+    Returns:
+        ``path`` as a ``Path``.
+    """
+    # (kind, key, times) per source; heapq.merge interleaves their samples by time so viewers
+    # and time-ordered readers stream the file front to back.
+    sources: list[tuple[str, str, np.ndarray]] = [
+        ("stream", topic, s.t) for topic, s in episode.streams.items()
+    ]
+    if episode.transforms is not None:
+        sources.append(("tf", TF_TOPIC, episode.transforms.t))
+    sources += [("image", cam, im.t) for cam, im in episode.images.items()]
+    sources.append(("event", "", np.array([e.t for e in episode.events], dtype=np.float64)))
+    order = heapq.merge(*(_timeline(k, src[2]) for k, src in enumerate(sources)))
+    tf = episode.transforms
+    with EpisodeWriter(
+        path,
+        episode.meta,
+        episode.mjcf,
+        image_format=image_format,
+        jpeg_quality=jpeg_quality,
+        compression=compression,
+    ) as w:
+        for _, k, i in order:
+            kind, key, _ = sources[k]
+            if kind == "stream":
+                s = episode.streams[key]
+                w.add_stream_sample(key, s.t[i], s.data[i], s.names)
+            elif kind == "tf" and tf is not None:
+                w.add_transforms_sample(tf.t[i], tf.names, tf.pos[i], tf.quat_wxyz[i], tf.parent)
+            elif kind == "image":
+                w.add_image(key, episode.images[key].t[i], episode.images[key].frames[i])
+            else:
+                e = episode.events[i]
+                w.add_event(e.topic, e.t, e.payload)
+    return Path(path)
+
+
+# -- reading ---------------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def _open_mcap(path: str | os.PathLike[str]) -> Iterator[McapReader]:
+    """Opens an MCAP for reading after cheap structural checks; maps failures to ArtifactError."""
+    p = require_file(path, "MCAP episode")
+    with open(p, "rb") as f:
+        head = f.read(len(_MAGIC))
+        if head != _MAGIC:
+            raise ArtifactError(p, "not an MCAP file (bad magic)" if head else "empty file")
+        f.seek(0, os.SEEK_END)
+        if f.tell() < 2 * len(_MAGIC) + 8:
+            raise ArtifactError(p, "truncated MCAP (no footer)")
+        f.seek(-len(_MAGIC), os.SEEK_END)
+        if f.read(len(_MAGIC)) != _MAGIC:
+            raise ArtifactError(p, "truncated MCAP (no footer)")
+        f.seek(0)
+        try:
+            yield make_reader(f, validate_crcs=True)
+        except ArtifactError:
+            raise
+        except Exception as e:  # mcap, zstd, struct and protobuf errors alike: corrupt file
+            raise ArtifactError(p, f"corrupt MCAP ({type(e).__name__}: {e})") from e
+
+
+def _decode_meta(path: Path, record: dict[str, str]) -> ep.EpisodeMeta:
+    values: dict[str, Any] = {}
+    for key, text in record.items():
+        try:
+            values[key] = json.loads(text)
+        except json.JSONDecodeError:
+            msg = f"metadata field {key!r} of {META_NAME!r} is not JSON"
+            raise ArtifactError(path, msg) from None
+    version = str(values.get("schema_version", ""))
+    supported = SCHEMA_VERSION.split(".")[0]
+    if version.split(".")[0] != supported:
+        raise ArtifactError(
+            path, f"unsupported schema_version {version!r} (this reader reads {supported}.x)"
+        )
+    for key in ("task", "seed"):
+        if key not in values:
+            raise ArtifactError(path, f"metadata {META_NAME!r} lacks {key!r}")
+    known = {k: values[k] for k in ep.EpisodeMeta.__dataclass_fields__ if k in values}
+    return ep.EpisodeMeta(**known)
+
+
+def _read_meta(path: Path, reader: McapReader) -> ep.EpisodeMeta:
+    for record in reader.iter_metadata():
+        if record.name == META_NAME:
+            return _decode_meta(path, record.metadata)
+    raise ArtifactError(path, f"not a hoiforge episode (no {META_NAME!r} metadata)")
+
+
+def read_episode_meta(path: str | os.PathLike[str]) -> ep.EpisodeMeta:
+    """Reads only the episode metadata (through the summary index: cheap for big files).
+
+    Raises:
+        ArtifactError: Missing, foreign, truncated or corrupt file, or unsupported version.
+    """
+    with _open_mcap(path) as reader:
+        return _read_meta(Path(path), reader)
+
+
+def _stamp_ns(ts: Timestamp) -> int:
+    return ts.seconds * 1_000_000_000 + ts.nanos
+
+
+def _decode_image(path: Path, topic: str, msg: CompressedImage) -> np.ndarray:
+    buf = np.frombuffer(msg.data, dtype=np.uint8)
+    bgr = cv2.imdecode(buf, cv2.IMREAD_COLOR) if buf.size else None
+    if bgr is None:
+        raise ArtifactError(path, f"{topic}: undecodable {msg.format!r} image")
+    return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+
+
+def read_episode(path: str | os.PathLike[str]) -> ep.Episode:
+    """Reads a whole episode into memory.
+
+    Channels this format does not define (no ``hoiforge.kind``) are skipped.
+
+    Raises:
+        ArtifactError: Missing, foreign, truncated or corrupt file, or unsupported version.
+    """
+    p = Path(path)
+    streams: dict[str, tuple[list[str], list[float], list[list[float]]]] = {}
+    tf_t: list[int] = []  # ns; see `exact` below
+    tf_names: list[str] | None = None
+    tf_parent = "world"
+    tf_pos: list[list[list[float]]] = []
+    tf_quat: list[list[list[float]]] = []
+    images: dict[str, tuple[list[int], list[np.ndarray]]] = {}
+    events: list[ep.Event] = []
+    mjcf = ""
+    with _open_mcap(p) as reader:
+        meta = _read_meta(p, reader)
+        for att in reader.iter_attachments():
+            if att.name == SCENE_ATTACHMENT:
+                mjcf = att.data.decode()
+        for _schema, channel, message in reader.iter_messages(log_time_order=True):
+            kind = channel.metadata.get(KIND_KEY)
+            topic = channel.topic
+            if kind == "stream":
+                obj = json.loads(message.data)
+                if topic not in streams:
+                    streams[topic] = (json.loads(channel.metadata["names"]), [], [])
+                streams[topic][1].append(obj["t"])
+                streams[topic][2].append(obj["data"])
+            elif kind == "event":
+                obj = json.loads(message.data)
+                events.append(ep.Event(topic, obj["t"], obj["payload"]))
+            elif kind == "transforms":
+                msg = FrameTransforms.FromString(message.data)
+                names = [ft.child_frame_id for ft in msg.transforms]
+                if tf_names is None:
+                    tf_names = names
+                    tf_parent = msg.transforms[0].parent_frame_id if names else "world"
+                elif names != tf_names:
+                    raise ArtifactError(p, f"{topic}: body set changes between messages")
+                tf_t.append(_stamp_ns(msg.transforms[0].timestamp) if names else message.log_time)
+                tf_pos.append(
+                    [[f.translation.x, f.translation.y, f.translation.z] for f in msg.transforms]
+                )
+                tf_quat.append(
+                    [
+                        [f.rotation.w, f.rotation.x, f.rotation.y, f.rotation.z]
+                        for f in msg.transforms
+                    ]
+                )
+            elif kind == "image":
+                msg = CompressedImage.FromString(message.data)
+                cam = topic.removeprefix("/camera/")
+                images.setdefault(cam, ([], []))
+                images[cam][0].append(_stamp_ns(msg.timestamp))
+                images[cam][1].append(_decode_image(p, topic, msg))
+        # Protobuf messages carry integer ns only. Where a JSON stream sample has the same ns
+        # (poses and frames are usually logged with the state), reuse its exact float time so
+        # topics can be joined on t; otherwise ns / 1e9 (error < 1 ns).
+        exact = {to_ns(t): t for _, ts, _ in streams.values() for t in ts}
+
+        def seconds(ns_list: list[int]) -> np.ndarray:
+            return np.array([exact.get(ns, ns / 1e9) for ns in ns_list], dtype=np.float64)
+
+        try:
+            return ep.Episode(
+                meta=meta,
+                mjcf=mjcf,
+                streams={
+                    k: ep.Stream(np.array(t), np.array(d, dtype=np.float64).reshape(len(t), -1), n)
+                    for k, (n, t, d) in streams.items()
+                },
+                transforms=None
+                if tf_names is None
+                else ep.TransformStream(
+                    seconds(tf_t),
+                    tf_names,
+                    np.array(tf_pos, dtype=np.float64).reshape(len(tf_t), len(tf_names), 3),
+                    np.array(tf_quat, dtype=np.float64).reshape(len(tf_t), len(tf_names), 4),
+                    tf_parent,
+                ),
+                images={
+                    cam: ep.ImageStream(seconds(t), np.stack(frames), cam)
+                    for cam, (t, frames) in images.items()
+                },
+                events=events,
+            )
+        except ValueError as e:
+            raise ArtifactError(p, f"inconsistent episode data ({e})") from e

@@ -1,0 +1,73 @@
+"""The artifact layout: every path a stage reads or writes comes from here.
+
+``artifacts/<task>/<stage>/...`` — deterministic, never timestamped. ``dvc.yaml`` lists the
+same paths; ``tests/pipeline/artifacts/test_paths.py`` checks that the two agree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from pipeline.paths import resolve
+
+
+@dataclass(frozen=True)
+class SceneCheckPaths:
+    root: Path
+
+    @property
+    def episodes(self) -> Path:
+        return self.root / "episodes"
+
+    def episode(self, index: int) -> Path:
+        return self.episodes / f"episode_{index:06d}.mcap"
+
+    @property
+    def metrics(self) -> Path:
+        return self.root / "metrics.json"
+
+    @property
+    def plots(self) -> Path:
+        return self.root / "plots" / "pelvis_height.csv"
+
+
+@dataclass(frozen=True)
+class RenderDatasetPaths:
+    root: Path
+
+    @property
+    def dataset(self) -> Path:
+        return self.root / "lerobot"
+
+    @property
+    def stats(self) -> Path:
+        return self.root / "stats.json"
+
+
+@dataclass(frozen=True)
+class ArtifactPaths:
+    """Paths of one task's artifacts under ``root`` (``artifacts/`` or a sweep folder)."""
+
+    root: Path
+    task: str
+
+    @classmethod
+    def from_config(cls, artifacts_root: str | Path, task: str) -> ArtifactPaths:
+        return cls(resolve(artifacts_root), task)
+
+    @property
+    def task_root(self) -> Path:
+        return self.root / self.task
+
+    @property
+    def scene_check(self) -> SceneCheckPaths:
+        return SceneCheckPaths(self.task_root / "scene_check")
+
+    @property
+    def render_dataset(self) -> RenderDatasetPaths:
+        return RenderDatasetPaths(self.task_root / "render_dataset")
+
+    def dataset_repo_id(self, stage: str) -> str:
+        """LeRobot repo id of a dataset the project writes (local only, never pushed)."""
+        return f"hoiforge/{self.task}_{stage}"

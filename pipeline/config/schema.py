@@ -1,0 +1,30 @@
+"""Typed schema of the composed config tree (``conf/``), one dataclass per top-level key.
+
+Values live in YAML only: every field is ``MISSING`` here, so a key absent from ``conf/`` is
+an error, not a silent code default.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from omegaconf import MISSING
+
+from pipeline.config.stages import RenderDatasetConfig, SceneCheckConfig
+from pipeline.robot.config import RobotConfig
+from pipeline.sim.config import SimConfig
+from pipeline.task.schema import TaskConfig
+
+
+@dataclass
+class RootConfig:
+    """The whole composed config (what ``params.yaml`` holds)."""
+
+    profile_name: str = MISSING
+    seed: int = MISSING
+    artifacts_root: str = MISSING
+    task: TaskConfig = field(default_factory=TaskConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    scene_check: SceneCheckConfig = field(default_factory=SceneCheckConfig)
+    render_dataset: RenderDatasetConfig = field(default_factory=RenderDatasetConfig)

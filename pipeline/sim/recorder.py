@@ -1,0 +1,78 @@
+"""Recording simulation state into an MCAP episode at the configured state rate."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from pipeline.artifacts.episode import EpisodeMeta
+from pipeline.artifacts.mcap_episode import EpisodeWriter
+from pipeline.control.action import ACTION_NAMES
+from pipeline.sim.env import SimEnv
+
+QPOS, QVEL, CTRL, ACTION = "/state/qpos", "/state/qvel", "/state/ctrl", "/action"
+
+
+def _names(model, kind, count: int, prefix: str) -> list[str]:
+    return [mujoco.mj_id2name(model, kind, i) or f"{prefix}{i}" for i in range(count)]
+
+
+def episode_meta(env: SimEnv, cfg_dict: dict, seed: int, extra: dict | None = None) -> EpisodeMeta:
+    """Episode metadata; ``extra.layout`` holds the sampled entity poses, which fixtures need
+    for exact replay (their poses live in the model, not in qpos)."""
+    scene, sim = env.scene, env.scene.sim_cfg
+    layout = env.last_reset.layout if env.last_reset else {}
+    return EpisodeMeta(
+        task=scene.task.name,
+        seed=seed,
+        config=cfg_dict,
+        model_hash=scene.model_hash,
+        kinematic=False,
+        rates={
+            "physics_hz": sim.physics_hz,
+            "control_hz": sim.control_hz,
+            "state_hz": sim.state_hz,
+            "dataset_hz": sim.dataset_hz,
+        },
+        extra={
+            "layout": {k: {"pos": v.pos.tolist(), "yaw": v.yaw} for k, v in layout.items()},
+            **(extra or {}),
+        },
+    )
+
+
+class StateRecorder:
+    """Writes qpos/qvel/ctrl streams, body transforms and (optionally) actions."""
+
+    def __init__(self, writer: EpisodeWriter, env: SimEnv):
+        m = env.model
+        self.w, self.env = writer, env
+        self.qpos_names = _qpos_names(m)
+        self.qvel_names = [f"dof{i}" for i in range(m.nv)]
+        self.ctrl_names = _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu, "act")
+        self.body_ids = list(range(1, m.nbody))
+        self.body_names = [m.body(i).name for i in self.body_ids]
+
+    def record_state(self) -> None:
+        d, t = self.env.data, self.env.time
+        self.w.add_stream_sample(QPOS, t, d.qpos, names=self.qpos_names)
+        self.w.add_stream_sample(QVEL, t, d.qvel, names=self.qvel_names)
+        self.w.add_stream_sample(CTRL, t, d.ctrl, names=self.ctrl_names)
+        self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
+
+    def record_action(self, action: np.ndarray) -> None:
+        self.w.add_stream_sample(ACTION, self.env.time, action, names=ACTION_NAMES)
+
+
+def _qpos_names(m) -> list[str]:
+    names = [f"qpos{i}" for i in range(m.nq)]
+    suffix = {
+        mujoco.mjtJoint.mjJNT_FREE: ["x", "y", "z", "qw", "qx", "qy", "qz"],
+        mujoco.mjtJoint.mjJNT_BALL: ["qw", "qx", "qy", "qz"],
+    }
+    for j in range(m.njnt):
+        adr, name = m.jnt_qposadr[j], m.joint(j).name
+        parts = suffix.get(m.jnt_type[j], [""])
+        for k, s in enumerate(parts):
+            names[adr + k] = f"{name}:{s}" if s else name
+    return names

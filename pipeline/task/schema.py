@@ -1,0 +1,131 @@
+"""Schema of a task definition (``tasks/<name>.yaml``).
+
+A task is data: fixtures and objects built from primitive (or mesh) geoms, their placement
+and randomization, the robot's start pose, prompts, skills and a declarative success
+predicate. Optional fields default to MuJoCo's own defaults or to "no randomization".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from omegaconf import MISSING
+
+
+def _zeros(n: int):
+    return field(default_factory=lambda: [0.0] * n)
+
+
+@dataclass
+class Randomization:
+    """Uniform offsets added to the nominal pose at reset: [low, high] per axis."""
+
+    x: list[float] = _zeros(2)
+    y: list[float] = _zeros(2)
+    z: list[float] = _zeros(2)
+    yaw_deg: list[float] = _zeros(2)
+
+
+@dataclass
+class GeomSpec:
+    name: str = MISSING
+    type: str = MISSING  # box | sphere | capsule | cylinder | ellipsoid | mesh
+    size: list[float] = field(default_factory=list)  # MuJoCo half-sizes; unused for mesh
+    pos: list[float] = _zeros(3)
+    euler_deg: list[float] = _zeros(3)
+    rgba: list[float] = field(default_factory=lambda: [0.6, 0.6, 0.6, 1.0])
+    mesh: str | None = None  # mesh file relative to tasks/ (STL or OBJ)
+    collide: bool = True
+    friction: list[float] | None = None  # overrides the entity's friction
+
+
+@dataclass
+class SiteSpec:
+    name: str = MISSING
+    pos: list[float] = _zeros(3)
+
+
+@dataclass
+class JointSpec:
+    name: str = MISSING
+    type: str = MISSING  # slide | hinge
+    axis: list[float] = MISSING
+    range: list[float] = MISSING
+    stiffness: float = 0.0  # spring, N/m or Nm/rad, toward springref
+    springref: float = 0.0
+    damping: float = 0.0
+
+
+@dataclass
+class BodySpec:
+    """A movable part of a fixture (a button, a door), attached to it by one joint."""
+
+    name: str = MISSING
+    pos: list[float] = _zeros(3)
+    euler_deg: list[float] = _zeros(3)
+    joint: JointSpec | None = None
+    mass: float | None = None
+    geoms: list[GeomSpec] = field(default_factory=list)
+    sites: list[SiteSpec] = field(default_factory=list)
+
+
+@dataclass
+class Placement:
+    """Nominal pose. With ``relative_to``, ``pos`` is an offset in world axes from that site of an
+    already placed entity (``entity/site``), as HumanoidMimicGen's scene sampler does."""
+
+    pos: list[float] = _zeros(3)
+    yaw_deg: float = 0.0
+    relative_to: str | None = None
+
+
+@dataclass
+class EntitySpec:
+    """A fixture (static, welded to the world) or an object (free joint)."""
+
+    name: str = MISSING
+    placement: Placement = field(default_factory=Placement)
+    randomize: Randomization = field(default_factory=Randomization)
+    mass: float | None = None  # total mass of the geoms, spread by volume; None: density
+    density: float = 1000.0
+    friction: list[float] = field(default_factory=lambda: [1.0, 0.005, 0.0001])
+    geoms: list[GeomSpec] = field(default_factory=list)
+    sites: list[SiteSpec] = field(default_factory=list)
+    bodies: list[BodySpec] = field(default_factory=list)
+
+
+@dataclass
+class RobotStart:
+    pos: list[float] = _zeros(2)  # base x, y in the world
+    yaw_deg: float = 0.0
+    randomize: Randomization = field(default_factory=Randomization)
+    joint_noise: float = 0.0  # rad, uniform +- on every hinge at reset
+
+
+@dataclass
+class SkillSpec:
+    name: str = MISSING
+    end_effectors: list[str] = MISSING  # palm site names, e.g. [left_palm, right_palm]
+    object: str = MISSING  # reference entity whose frame the skill is expressed in
+    after: list[str] = field(default_factory=list)  # skills that must finish first
+    concurrent_with: list[str] = field(default_factory=list)
+
+
+@dataclass
+class SuccessSpec:
+    predicate: Any = MISSING  # a predicate tree, see pipeline.task.predicates
+    hold_s: float = 0.0  # the predicate must hold this long to count
+
+
+@dataclass
+class TaskConfig:
+    name: str = MISSING
+    description: str = MISSING
+    prompts: list[str] = MISSING
+    horizon_s: float = MISSING
+    robot: RobotStart = field(default_factory=RobotStart)
+    fixtures: list[EntitySpec] = field(default_factory=list)
+    objects: list[EntitySpec] = field(default_factory=list)
+    skills: list[SkillSpec] = field(default_factory=list)
+    success: SuccessSpec = field(default_factory=SuccessSpec)

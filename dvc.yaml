@@ -1,6 +1,14 @@
 # The hoiforge DAG. Paths follow pipeline/artifacts/paths.py (a test checks they agree);
 # each stage reads params.yaml (composed from conf/) and lists only the top-level keys it reads.
 stages:
+  fetch_model:
+    cmd: python scripts/fetch_g1.py --params params.yaml
+    deps:
+      - scripts/fetch_g1.py
+    params:
+      - robot.model
+    outs:
+      - assets/g1
   scene_check:
     cmd: python -m stages.scene_check --params params.yaml
     deps:

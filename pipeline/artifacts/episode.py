@@ -28,9 +28,7 @@ def _times(t: Any, what: str) -> np.ndarray:
         raise ValueError(f"{what}: t contains NaN or infinity")
     if t.size > 1 and not np.all(np.diff(t) > 0):
         i = int(np.argmax(np.diff(t) <= 0))
-        raise ValueError(
-            f"{what}: t must be strictly increasing (t[{i}]={t[i]!r}, t[{i + 1}]={t[i + 1]!r})"
-        )
+        raise ValueError(f"{what}: t must be strictly increasing (t[{i}]={t[i]!r}, t[{i + 1}]={t[i + 1]!r})")
     return t
 
 
@@ -93,9 +91,7 @@ class Stream:
         self.t = _times(self.t, "Stream")
         self.data = np.asarray(self.data, dtype=np.float64)
         if self.data.ndim != 2 or self.data.shape[0] != self.t.shape[0]:
-            raise ValueError(
-                f"Stream: data must be [N={self.t.shape[0]}, D], got shape {self.data.shape}"
-            )
+            raise ValueError(f"Stream: data must be [N={self.t.shape[0]}, D], got shape {self.data.shape}")
         self.names = _names(self.names, self.data.shape[1], "Stream")
 
     def __len__(self) -> int:
@@ -136,9 +132,7 @@ class TransformStream:
             raise ValueError(f"TransformStream: pos must be [N={n}, B, 3], got {self.pos.shape}")
         b = self.pos.shape[1]
         if self.quat_wxyz.shape != (n, b, 4):
-            raise ValueError(
-                f"TransformStream: quat_wxyz must be [{n}, {b}, 4], got {self.quat_wxyz.shape}"
-            )
+            raise ValueError(f"TransformStream: quat_wxyz must be [{n}, {b}, 4], got {self.quat_wxyz.shape}")
         self.names = _names(self.names, b, "TransformStream")
 
     def __len__(self) -> int:
@@ -164,14 +158,9 @@ class ImageStream:
         self.frames = np.asarray(self.frames)
         if self.frames.dtype != np.uint8:
             raise ValueError(f"ImageStream: frames must be uint8, got {self.frames.dtype}")
-        if (
-            self.frames.ndim != 4
-            or self.frames.shape[0] != self.t.shape[0]
-            or self.frames.shape[3] != 3
-        ):
+        if self.frames.ndim != 4 or self.frames.shape[0] != self.t.shape[0] or self.frames.shape[3] != 3:
             raise ValueError(
-                f"ImageStream: frames must be [F={self.t.shape[0]}, H, W, 3] RGB, "
-                f"got {self.frames.shape}"
+                f"ImageStream: frames must be [F={self.t.shape[0]}, H, W, 3] RGB, got {self.frames.shape}"
             )
 
     def __len__(self) -> int:

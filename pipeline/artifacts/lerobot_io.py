@@ -161,9 +161,7 @@ class LeRobotWriter:
             else:
                 a = np.asarray(frames[key], dtype=ft["dtype"])
             if a.shape[1:] != shape:
-                raise ValueError(
-                    f"{key}: expected [T, {', '.join(map(str, shape))}], got {a.shape}"
-                )
+                raise ValueError(f"{key}: expected [T, {', '.join(map(str, shape))}], got {a.shape}")
             arrays[key] = a
         lengths = {key: a.shape[0] for key, a in arrays.items()}
         if len(set(lengths.values())) != 1 or 0 in lengths.values():

@@ -64,6 +64,10 @@ def to_ns(t: float) -> int:
     return round(float(t) * 1e9)
 
 
+# Foxglove's JSON-schema parser (mcap-support parseJsonSchema) needs "properties" on every
+# object and an "items" object with a "type" on every array; it ignores "prefixItems".
+
+
 def stream_json_schema(topic: str, names: list[str]) -> dict[str, Any]:
     """The JSON schema of the messages of numeric stream ``topic`` with columns ``names``."""
     return {
@@ -76,7 +80,7 @@ def stream_json_schema(topic: str, names: list[str]) -> dict[str, Any]:
                 "type": "array",
                 "description": "one sample; columns in order: " + ", ".join(names),
                 "prefixItems": [{"type": "number", "title": n} for n in names],
-                "items": False,
+                "items": {"type": "number"},
                 "minItems": len(names),
                 "maxItems": len(names),
             },
@@ -94,7 +98,12 @@ def event_json_schema(topic: str) -> dict[str, Any]:
         "type": "object",
         "properties": {
             "t": {"type": "number", "description": "simulation time, s"},
-            "payload": {"type": "object", "description": "free-form event record"},
+            "payload": {
+                "type": "object",
+                "description": "free-form event record",
+                "properties": {},
+                "additionalProperties": True,
+            },
         },
         "required": ["t", "payload"],
         "additionalProperties": False,
@@ -150,8 +159,9 @@ class EpisodeWriter:
         self._stack: contextlib.ExitStack | None = None
         self._writer: Writer | None = None
         self._schemas: dict[tuple[str, str, bytes], int] = {}
-        self._channels: dict[str, int] = {}
-        self._names: dict[str, list[str]] = {}
+        self._channels: dict[str, tuple[str, int]] = {}  # topic -> (kind, channel id)
+        self._names: dict[str, list[str]] = {}  # stream topic (or /tf) -> column / body names
+        self._shapes: dict[str, tuple[int, ...]] = {}  # camera topic -> frame shape
         self._last_t: dict[str, float] = {}
 
     # -- lifecycle ---------------------------------------------------------------------------
@@ -161,9 +171,7 @@ class EpisodeWriter:
         try:
             tmp = stack.enter_context(atomic_path(self.path))
             f = stack.enter_context(open(tmp, "wb"))
-            self._writer = Writer(
-                f, chunk_size=self._chunk_size, compression=_COMPRESSION[self._compression]
-            )
+            self._writer = Writer(f, chunk_size=self._chunk_size, compression=_COMPRESSION[self._compression])
             self._writer.start(profile=PROFILE, library=f"hoiforge {LIBRARY_IDENTIFIER}")
         except BaseException:
             # Hand the exception to atomic_path so it discards, rather than commits, the file.
@@ -219,13 +227,17 @@ class EpisodeWriter:
         fds = build_file_descriptor_set(cls).SerializeToString()
         return self._schema(cls.DESCRIPTOR.full_name, "protobuf", fds)
 
-    def _channel(self, topic: str, make: Any) -> int:
-        if topic not in self._channels:
-            schema_id, encoding, metadata = make()
-            self._channels[topic] = self._require_open().register_channel(
-                topic, encoding, schema_id, metadata
-            )
-        return self._channels[topic]
+    def _channel(self, topic: str, kind: str, make: Any) -> int:
+        if topic in self._channels:
+            known, channel = self._channels[topic]
+            if known != kind:
+                raise ValueError(f"topic {topic!r} already carries {known} messages, not {kind}")
+            return channel
+        schema_id, encoding, metadata = make()
+        metadata = {KIND_KEY: kind, **metadata}
+        channel = self._require_open().register_channel(topic, encoding, schema_id, metadata)
+        self._channels[topic] = (kind, channel)
+        return channel
 
     def _check_time(self, topic: str, t: float, strict: bool = True) -> int:
         t = float(t)
@@ -234,17 +246,16 @@ class EpisodeWriter:
         last = self._last_t.get(topic)
         if last is not None and (t <= last if strict else t < last):
             raise ValueError(f"{topic}: time {t!r} after {last!r} is not increasing")
-        self._last_t[topic] = t
         return to_ns(t)
 
-    def _put(self, channel: int, ns: int, data: bytes) -> None:
+    def _put(self, topic: str, channel: int, t: float, ns: int, data: bytes) -> None:
+        # State is committed only here, so a rejected sample leaves the writer as it was.
         self._require_open().add_message(channel, log_time=ns, data=data, publish_time=ns)
+        self._last_t[topic] = float(t)
 
     # -- samples -----------------------------------------------------------------------------
 
-    def add_stream_sample(
-        self, topic: str, t: float, row: Any, names: list[str] | None = None
-    ) -> None:
+    def add_stream_sample(self, topic: str, t: float, row: Any, names: list[str] | None = None) -> None:
         """Adds one sample of a numeric stream.
 
         Args:
@@ -255,30 +266,33 @@ class EpisodeWriter:
         """
         self._require_open()
         row = np.asarray(row, dtype=np.float64)
-        if topic not in self._names:
+        cols = self._names.get(topic)
+        if cols is None:
             ep.check_topic(topic)
             if names is None:
                 raise ValueError(f"{topic}: the first sample needs the column names")
-            self._names[topic] = [str(n) for n in names]
-        elif names is not None and list(names) != self._names[topic]:
+            cols = [str(n) for n in names]
+            if len(set(cols)) != len(cols):
+                raise ValueError(f"{topic}: duplicate column names")
+        elif names is not None and list(names) != cols:
             raise ValueError(f"{topic}: column names changed mid-episode")
-        cols = self._names[topic]
         if row.shape != (len(cols),):
             raise ValueError(f"{topic}: sample shape {row.shape}, expected ({len(cols)},)")
         ns = self._check_time(topic, t)
-
-        def make() -> tuple[int, str, dict[str, str]]:
-            schema = json.dumps(stream_json_schema(topic, cols)).encode()
-            meta = {KIND_KEY: "stream", "names": json.dumps(cols)}
-            return self._schema(STREAM_SCHEMA, "jsonschema", schema), "json", meta
-
-        channel = self._channel(topic, make)
         try:
             data = _dumps({"t": float(t), "data": row.tolist()})
         except ValueError:
             msg = f"{topic}: sample at t={t!r} has NaN/inf, which JSON cannot store"
             raise ValueError(msg) from None
-        self._put(channel, ns, data)
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            schema = json.dumps(stream_json_schema(topic, cols)).encode()
+            schema_id = self._schema(STREAM_SCHEMA, "jsonschema", schema)
+            return schema_id, "json", {"names": json.dumps(cols)}
+
+        channel = self._channel(topic, "stream", make)
+        self._names[topic] = cols
+        self._put(topic, channel, t, ns, data)
 
     def add_stream(self, topic: str, stream: ep.Stream) -> None:
         """Adds every sample of ``stream`` on ``topic``."""
@@ -305,10 +319,14 @@ class EpisodeWriter:
         self._require_open()
         pos = np.asarray(pos, dtype=np.float64)
         quat = np.asarray(quat_wxyz, dtype=np.float64)
+        names = [str(n) for n in names]
+        known = self._names.get(TF_TOPIC)
+        if known is None and len(set(names)) != len(names):
+            raise ValueError(f"{TF_TOPIC}: duplicate body names")
+        if known is not None and names != known:
+            raise ValueError(f"{TF_TOPIC}: the body set must be the same at every time step")
         if pos.shape != (len(names), 3) or quat.shape != (len(names), 4):
-            raise ValueError(
-                f"{TF_TOPIC}: pos {pos.shape} / quat {quat.shape} for {len(names)} bodies"
-            )
+            raise ValueError(f"{TF_TOPIC}: pos {pos.shape} / quat {quat.shape} for {len(names)} bodies")
         ns = self._check_time(TF_TOPIC, t)
         stamp = _timestamp(ns)
         msg = FrameTransforms()
@@ -321,9 +339,11 @@ class EpisodeWriter:
             ft.rotation.w, ft.rotation.x, ft.rotation.y, ft.rotation.z = q
 
         def make() -> tuple[int, str, dict[str, str]]:
-            return self._protobuf_schema(FrameTransforms), "protobuf", {KIND_KEY: "transforms"}
+            return self._protobuf_schema(FrameTransforms), "protobuf", {}
 
-        self._put(self._channel(TF_TOPIC, make), ns, msg.SerializeToString())
+        channel = self._channel(TF_TOPIC, "transforms", make)
+        self._names[TF_TOPIC] = names
+        self._put(TF_TOPIC, channel, t, ns, msg.SerializeToString())
 
     def add_transforms(self, transforms: ep.TransformStream) -> None:
         """Adds every time step of ``transforms``."""
@@ -344,7 +364,11 @@ class EpisodeWriter:
             raise ValueError(
                 f"camera {camera}: frame must be uint8 [H, W, 3], got {frame.dtype} {frame.shape}"
             )
+        if not camera or "/" in camera:
+            raise ValueError(f"camera name {camera!r} must be non-empty without '/'")
         topic = ep.camera_topic(camera)
+        if self._shapes.get(topic, frame.shape) != frame.shape:
+            raise ValueError(f"camera {camera}: frame shape {frame.shape} != {self._shapes[topic]}")
         ns = self._check_time(topic, t)
         bgr = cv2.cvtColor(frame, cv2.COLOR_RGB2BGR)  # OpenCV codecs expect BGR
         if self.image_format == "png":
@@ -358,9 +382,11 @@ class EpisodeWriter:
         )
 
         def make() -> tuple[int, str, dict[str, str]]:
-            return self._protobuf_schema(CompressedImage), "protobuf", {KIND_KEY: "image"}
+            return self._protobuf_schema(CompressedImage), "protobuf", {}
 
-        self._put(self._channel(topic, make), ns, msg.SerializeToString())
+        channel = self._channel(topic, "image", make)
+        self._shapes[topic] = frame.shape
+        self._put(topic, channel, t, ns, msg.SerializeToString())
 
     def add_images(self, camera: str, images: ep.ImageStream) -> None:
         """Adds every frame of ``images`` as camera ``camera``."""
@@ -371,20 +397,19 @@ class EpisodeWriter:
         """Adds a JSON event (times on one topic must not decrease)."""
         self._require_open()
         ep.check_topic(topic)
-        if topic in self._names:
-            raise ValueError(f"topic {topic!r} is a numeric stream, not an event topic")
+        if not isinstance(payload, dict):
+            raise ValueError(f"{topic}: event payload must be a dict")
         ns = self._check_time(topic, t, strict=False)
-
-        def make() -> tuple[int, str, dict[str, str]]:
-            schema = json.dumps(event_json_schema(topic)).encode()
-            return self._schema(EVENT_SCHEMA, "jsonschema", schema), "json", {KIND_KEY: "event"}
-
-        channel = self._channel(topic, make)
         try:
             data = _dumps({"t": float(t), "payload": payload})
         except (TypeError, ValueError) as e:
             raise ValueError(f"{topic}: event payload at t={t!r} is not JSON: {e}") from e
-        self._put(channel, ns, data)
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            schema = json.dumps(event_json_schema(topic)).encode()
+            return self._schema(EVENT_SCHEMA, "jsonschema", schema), "json", {}
+
+        self._put(topic, self._channel(topic, "event", make), t, ns, data)
 
 
 def _timeline(k: int, times: np.ndarray) -> Iterator[tuple[float, int, int]]:
@@ -474,9 +499,7 @@ def _decode_meta(path: Path, record: dict[str, str]) -> ep.EpisodeMeta:
     version = str(values.get("schema_version", ""))
     supported = SCHEMA_VERSION.split(".")[0]
     if version.split(".")[0] != supported:
-        raise ArtifactError(
-            path, f"unsupported schema_version {version!r} (this reader reads {supported}.x)"
-        )
+        raise ArtifactError(path, f"unsupported schema_version {version!r} (this reader reads {supported}.x)")
     for key in ("task", "seed"):
         if key not in values:
             raise ArtifactError(path, f"metadata {META_NAME!r} lacks {key!r}")
@@ -557,14 +580,9 @@ def read_episode(path: str | os.PathLike[str]) -> ep.Episode:
                 elif names != tf_names:
                     raise ArtifactError(p, f"{topic}: body set changes between messages")
                 tf_t.append(_stamp_ns(msg.transforms[0].timestamp) if names else message.log_time)
-                tf_pos.append(
-                    [[f.translation.x, f.translation.y, f.translation.z] for f in msg.transforms]
-                )
+                tf_pos.append([[f.translation.x, f.translation.y, f.translation.z] for f in msg.transforms])
                 tf_quat.append(
-                    [
-                        [f.rotation.w, f.rotation.x, f.rotation.y, f.rotation.z]
-                        for f in msg.transforms
-                    ]
+                    [[f.rotation.w, f.rotation.x, f.rotation.y, f.rotation.z] for f in msg.transforms]
                 )
             elif kind == "image":
                 msg = CompressedImage.FromString(message.data)

@@ -47,9 +47,9 @@ def make_episode(seed: int = 0) -> Episode:
     quat = rng.standard_normal((n, b, 4))
     quat /= np.linalg.norm(quat, axis=-1, keepdims=True)
     y, x = np.mgrid[0:12, 0:16]
-    frames = np.stack(
-        [np.stack([x * 16 + k, y * 20, np.full_like(x, 40 * k)], -1) for k in range(5)]
-    ).astype(np.uint8)
+    frames = np.stack([np.stack([x * 16 + k, y * 20, np.full_like(x, 40 * k)], -1) for k in range(5)]).astype(
+        np.uint8
+    )
     return Episode(
         meta=EpisodeMeta(
             task="box_lift",
@@ -65,9 +65,7 @@ def make_episode(seed: int = 0) -> Episode:
             "/state/qpos": Stream(t, qpos, [f"q{i}" for i in range(5)]),
             "/action": Stream(t[::2], rng.standard_normal((n // 2, 2)), ["vx", "yaw_rate"]),
         },
-        transforms=TransformStream(
-            t, ["pelvis", "left_palm", "box"], rng.standard_normal((n, b, 3)), quat
-        ),
+        transforms=TransformStream(t, ["pelvis", "left_palm", "box"], rng.standard_normal((n, b, 3)), quat),
         images={"head": ImageStream(t[::8], frames, "head")},
         events=[
             Event("/contacts", float(t[3]), {"a": "left_palm", "b": "box", "force": 12.5}),
@@ -128,15 +126,14 @@ def test_plain_mcap_reader_and_published_schemas(written):
             if schema.encoding == "protobuf":
                 assert channel.message_encoding == "protobuf"
                 fds = FileDescriptorSet.FromString(schema.data)
-                assert any(
-                    m.name == schema.name.split(".")[-1] for f_ in fds.file for m in f_.message_type
-                )
+                assert any(m.name == schema.name.split(".")[-1] for f_ in fds.file for m in f_.message_type)
                 msg = FOXGLOVE[schema.name].FromString(message.data)
                 _check_foxglove(ep, channel.topic, msg, message.log_time)
             else:
                 assert (schema.encoding, channel.message_encoding) == ("jsonschema", "json")
                 obj = json.loads(message.data)
                 validate(obj, json.loads(schema.data))
+                foxglove_parsable(json.loads(schema.data))
                 assert message.log_time == to_ns(obj["t"])
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
         attachments = {a.name: a for a in reader.iter_attachments()}
@@ -163,9 +160,7 @@ def _check_foxglove(ep: Episode, topic: str, msg, log_time: int) -> None:
             assert ft.timestamp.seconds * 10**9 + ft.timestamp.nanos == log_time
             w, x, y, z = ep.transforms.quat_wxyz[i, j]
             assert (ft.rotation.x, ft.rotation.y, ft.rotation.z, ft.rotation.w) == (x, y, z, w)
-            assert (ft.translation.x, ft.translation.y, ft.translation.z) == tuple(
-                ep.transforms.pos[i, j]
-            )
+            assert (ft.translation.x, ft.translation.y, ft.translation.z) == tuple(ep.transforms.pos[i, j])
     else:
         assert topic == "/camera/head"
         assert msg.format == "png" and msg.frame_id == "head"
@@ -208,6 +203,20 @@ def validate(obj, schema, where="$"):
             validate(value, sub, f"{where}[{i}]")
 
 
+def foxglove_parsable(schema, where="$"):
+    """Mirrors the rules of Foxglove's JSON-schema parser (mcap-support parseJsonSchema)."""
+    assert schema["type"] == "object" and isinstance(schema.get("properties"), dict), where
+    for name, field in schema["properties"].items():
+        if field["type"] == "object":
+            foxglove_parsable(field, f"{where}.{name}")
+        elif field["type"] == "array":
+            items = field.get("items")
+            assert isinstance(items, dict), f"{where}.{name}: items must be a schema"
+            assert items.get("type") in {"boolean", "string", "number", "integer", "object"}
+        else:
+            assert field["type"] in {"boolean", "string", "number", "integer"}, f"{where}.{name}"
+
+
 def test_validator_rejects(written):
     schema = mcap_episode.stream_json_schema("/x", ["a", "b"])
     validate({"t": 0.0, "data": [1.0, 2]}, schema)
@@ -229,9 +238,7 @@ def test_meta_only(written):
 
 def test_jpeg_and_lz4(tmp_path):
     ep = make_episode(1)
-    path = write_episode(
-        tmp_path / "e.mcap", ep, image_format="jpeg", jpeg_quality=95, compression="lz4"
-    )
+    path = write_episode(tmp_path / "e.mcap", ep, image_format="jpeg", jpeg_quality=95, compression="lz4")
     got = read_episode(path)
     a, b = got.images["head"].frames.astype(int), ep.images["head"].frames.astype(int)
     assert a.shape == b.shape
@@ -245,9 +252,7 @@ def test_jpeg_and_lz4(tmp_path):
 def test_times_not_shared_with_a_stream_have_ns_resolution(tmp_path):
     t = np.array([0.1, 1 / 3, 2.0000000001234])
     quat = np.tile([1.0, 0, 0, 0], (3, 1, 1))
-    ep = Episode(
-        EpisodeMeta("t", 0), transforms=TransformStream(t, ["b"], np.zeros((3, 1, 3)), quat)
-    )
+    ep = Episode(EpisodeMeta("t", 0), transforms=TransformStream(t, ["b"], np.zeros((3, 1, 3)), quat))
     got = read_episode(write_episode(tmp_path / "e.mcap", ep))
     assert np.max(np.abs(got.transforms.t - t)) <= 0.5e-9
     assert got.streams == {} and got.images == {} and got.events == [] and got.mjcf == ""
@@ -256,26 +261,37 @@ def test_times_not_shared_with_a_stream_have_ns_resolution(tmp_path):
 def test_streaming_writer(tmp_path):
     path = tmp_path / "stream.mcap"
     names = ["a", "b"]
+    quat = np.array([[1.0, 0.0, 0.0, 0.0]])
     with EpisodeWriter(path, EpisodeMeta("t", 3)) as w:
         with pytest.raises(ValueError, match="column names"):
             w.add_stream_sample("/state/qpos", 0.0, [1.0, 2.0])
         for i in range(10):
-            w.add_stream_sample(
-                "/state/qpos", i * 0.02, np.float32([i, -i]), names if i == 0 else None
-            )
+            w.add_stream_sample("/state/qpos", i * 0.02, np.float32([i, -i]), names if i == 0 else None)
             w.add_event("/skills", i * 0.02, {"i": i})
+            w.add_transforms_sample(i * 0.02, ["box"], [[0.0, 0.0, i]], quat)
+            w.add_image("head", i * 0.02, np.full((4, 6, 3), i, dtype=np.uint8))
         with pytest.raises(ValueError, match="not increasing"):
             w.add_stream_sample("/state/qpos", 0.1, [0.0, 0.0])
         with pytest.raises(ValueError, match="NaN"):
             w.add_stream_sample("/state/qpos", 1.0, [np.nan, 0.0])
         with pytest.raises(ValueError, match="shape"):
             w.add_stream_sample("/state/qpos", 2.0, [0.0])
+        with pytest.raises(ValueError, match="already carries stream messages"):
+            w.add_event("/state/qpos", 3.0, {})
+        with pytest.raises(ValueError, match="same at every time step"):
+            w.add_transforms_sample(3.0, ["pelvis"], [[0.0, 0.0, 0.0]], quat)
+        with pytest.raises(ValueError, match="frame shape"):
+            w.add_image("head", 3.0, np.zeros((5, 6, 3), dtype=np.uint8))
+        w.add_stream_sample("/state/qpos", 1.0, [10.0, -10.0])  # rejected samples changed nothing
         w.meta.extra["success"] = False  # metadata is written on close
         assert not path.exists()
     got = read_episode(path)
     assert got.meta.extra == {"success": False} and got.meta.seed == 3
-    np.testing.assert_array_equal(got.streams["/state/qpos"].data[:, 1], -np.arange(10.0))
+    np.testing.assert_array_equal(got.streams["/state/qpos"].data[:, 1], -np.arange(11.0))
     assert [e.payload["i"] for e in got.events] == list(range(10))
+    np.testing.assert_array_equal(got.transforms.pos[:, 0, 2], np.arange(10.0))
+    assert np.array_equal(got.transforms.t, got.streams["/state/qpos"].t[:10])
+    assert got.images["head"].frames.shape == (10, 4, 6, 3)
 
 
 def test_exception_mid_write_leaves_nothing(tmp_path):

@@ -89,6 +89,23 @@ def _expand(overrides: list[str]) -> list[list[str]]:
     return [list(job) for job in itertools.product(*axes)] or [[]]
 
 
+def _flags_first(argv: list[str]) -> list[str]:
+    """Hydra's argparse wants its flags before the overrides (``-m`` may come anywhere)."""
+    with_value = ("--cfg", "-c", "--package", "-p", "--info")
+    flags, rest, i = [], [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a.startswith("-"):
+            flags.append(a)
+            if a in with_value and i + 1 < len(argv) and "=" not in argv[i + 1]:
+                flags.append(argv[i + 1])
+                i += 1
+        else:
+            rest.append(a)
+        i += 1
+    return flags + rest
+
+
 def _hydra_main(name: str, fn: StageFn, argv: list[str]) -> None:
     import hydra
     from hydra.core.hydra_config import HydraConfig
@@ -107,5 +124,5 @@ def _hydra_main(name: str, fn: StageFn, argv: list[str]) -> None:
         except HoiforgeError as exc:
             fail(str(exc))
 
-    sys.argv = [f"stages.{name}", f"hydra.job.name={name}", *argv]
+    sys.argv = [f"stages.{name}", *_flags_first(argv), f"hydra.job.name={name}"]
     _app()

@@ -15,8 +15,16 @@ from pipeline.config.validate import validate
 from pipeline.paths import PROJECT_ROOT, TASKS_DIR
 
 TASKS = sorted(p.stem for p in TASKS_DIR.glob("*.yaml"))
-COPY_IGNORE = shutil.ignore_patterns(".venv", "artifacts", "assets", ".git", "__pycache__",
-                                     ".pytest_cache", ".ruff_cache", "tmp", "cache")
+ROOT_ONLY = {".venv", "artifacts", "assets", ".git", ".pytest_cache", ".ruff_cache"}
+
+
+def _ignore(folder: str, names: list[str]) -> set[str]:
+    skip = {n for n in names if n == "__pycache__"}
+    if Path(folder) == PROJECT_ROOT:
+        skip |= ROOT_ONLY & set(names)
+    if Path(folder) == PROJECT_ROOT / ".dvc":
+        skip |= {"tmp", "cache"} & set(names)
+    return skip
 
 
 def load_config(*overrides: str):
@@ -42,7 +50,7 @@ def scenes():
 
 def copy_project(dest: Path) -> Path:
     """A scratch copy of the project (sources and configs; the fetched model is linked)."""
-    shutil.copytree(PROJECT_ROOT, dest, ignore=COPY_IGNORE, symlinks=True)
+    shutil.copytree(PROJECT_ROOT, dest, ignore=_ignore, symlinks=True)
     (dest / "assets").mkdir()
     (dest / "assets" / "g1").symlink_to(PROJECT_ROOT / "assets" / "g1")
     return dest

@@ -9,6 +9,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from pipeline.errors import HoiforgeError
+
 
 def display_path(path: str | os.PathLike[str]) -> str:
     """Returns ``path`` relative to the working directory when it lies under it.
@@ -24,7 +26,7 @@ def display_path(path: str | os.PathLike[str]) -> str:
     return str(p)
 
 
-class ArtifactError(Exception):
+class ArtifactError(HoiforgeError):
     """An artifact cannot be read or written as the artifact contract requires.
 
     Attributes:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from pipeline.errors import ConfigError
@@ -31,6 +32,8 @@ def compose(overrides: list[str] | None = None, return_choices: bool = False):
             cfg = hydra_compose(CONFIG_NAME, overrides=overrides, return_hydra_config=True)
     except (HydraException, OmegaConfBaseException) as exc:
         raise ConfigError(hydra_error_line(exc, overrides)) from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(yaml_error_line(exc)) from None
     finally:
         GlobalHydra.instance().clear()
     choices = OmegaConf.to_container(cfg.hydra.runtime.choices)
@@ -60,6 +63,19 @@ def hydra_error_line(exc: Exception, overrides: list[str]) -> str:
         return f"command line: unknown config key '{key}' (not in conf/; see `--cfg job`)"
     first = next((line.strip() for line in text.splitlines() if line.strip()), type(exc).__name__)
     return f"conf/: {first}"
+
+
+def yaml_error_line(exc: yaml.YAMLError) -> str:
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    if mark is None:
+        return f"conf/: invalid YAML: {problem}"
+    path = Path(mark.name)
+    try:
+        path = path.resolve().relative_to(CONF_DIR.parent)
+    except ValueError:
+        pass
+    return f"{path}: invalid YAML at line {mark.line + 1}, column {mark.column + 1}: {problem}"
 
 
 def load_params(path: Path) -> DictConfig:

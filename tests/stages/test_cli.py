@@ -34,10 +34,11 @@ def _no_outputs(project: Path) -> None:
     ("args", "fragments"),
     [
         (["scene_check.bogus=1"], ["unknown config key 'scene_check.bogus'"]),
-        (["scene_check.episodes=many"], ["command line override 'scene_check.episodes=many'",
-                                         "could not be converted"]),
-        (["task=no_such_task"], ["unknown task 'no_such_task'", "tasks/no_such_task.yaml",
-                                 "box_lift"]),
+        (
+            ["scene_check.episodes=many"],
+            ["command line override 'scene_check.episodes=many'", "could not be converted"],
+        ),
+        (["task=no_such_task"], ["unknown task 'no_such_task'", "tasks/no_such_task.yaml", "box_lift"]),
         (["--frobnicate"], ["unknown option --frobnicate"]),
         (["-m", "task=box_lift,no_such_task"], ["unknown task 'no_such_task'"]),
     ],
@@ -52,8 +53,10 @@ def test_bad_command_line(project, args, fragments):
 @pytest.mark.parametrize(
     ("body", "fragments"),
     [
-        ("name: broken\nfixtures: [{name: t, placement: {pos: oops}}]\n",
-         ["tasks/broken.yaml", "task.fixtures[0].placement.pos"]),
+        (
+            "name: broken\nfixtures: [{name: t, placement: {pos: oops}}]\n",
+            ["tasks/broken.yaml", "task.fixtures[0].placement.pos"],
+        ),
         ("name: broken\n  bad: [indent\n", ["broken"]),
     ],
     ids=["wrong-structure", "yaml-syntax"],
@@ -67,7 +70,9 @@ def test_malformed_task_yaml(project, body, fragments):
 
 def test_unknown_predicate_in_task(project):
     text = (project / "tasks" / "push_button.yaml").read_text()
-    (project / "tasks" / "push_button.yaml").write_text(text.replace("joint: {name: button_press, max:", "jiont: {name: button_press, max:"))
+    (project / "tasks" / "push_button.yaml").write_text(
+        text.replace("joint: {name: button_press, max:", "jiont: {name: button_press, max:")
+    )
     proc = run_in(project, PY, "-m", "stages.scene_check", "task=push_button", "profile=smoke")
     _one_line_error(proc, "tasks/push_button.yaml", "unknown predicate 'jiont'")
 
@@ -97,8 +102,16 @@ def test_standalone_run_then_truncated_episode(project):
 
 
 def test_multirun_writes_deterministic_sweep_folders(project):
-    run_in(project, PY, "-m", "stages.scene_check", "-m", "task=box_lift,push_button",
-           "profile=smoke", check=True)
+    run_in(
+        project,
+        PY,
+        "-m",
+        "stages.scene_check",
+        "-m",
+        "task=box_lift,push_button",
+        "profile=smoke",
+        check=True,
+    )
     sweep = project / "artifacts" / "sweeps" / "scene_check"
     jobs = sorted(p.name for p in sweep.iterdir() if p.is_dir())
     assert jobs == ["profile=smoke,task=box_lift", "profile=smoke,task=push_button"]

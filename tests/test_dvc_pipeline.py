@@ -1,0 +1,129 @@
+"""The pipeline under DVC, in a scratch git repository: repro, no-op repro, experiments with
+-S, a queued sweep, and that a conf/ change re-runs only the stages that read it.
+
+Long (minutes): marked slow; CI runs it on the smoke profile.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import copy_project, run_in
+
+pytestmark = pytest.mark.slow
+DVC = str(Path(sys.executable).parent / "dvc")
+PY = sys.executable
+
+
+def ran(proc) -> set[str]:
+    return set(re.findall(r"Running stage '([^']+)'", proc.stdout + proc.stderr))
+
+
+@pytest.fixture(scope="module")
+def repo(tmp_path_factory) -> Path:
+    project = copy_project(tmp_path_factory.mktemp("dvc") / "project")
+    # The scratch repo starts on the smoke profile so every run stays short.
+    run_in(project, PY, "scripts/compose_params.py", "profile=smoke", check=True)
+    for cmd in (
+        ["git", "init", "-q"],
+        ["git", "-c", "user.email=ci@hoiforge", "-c", "user.name=ci", "add", "-A"],
+        ["git", "-c", "user.email=ci@hoiforge", "-c", "user.name=ci", "commit", "-qm", "init"],
+    ):
+        subprocess.run(cmd, cwd=project, check=True, capture_output=True)
+    return project
+
+
+def commit(repo: Path, message: str) -> None:
+    for cmd in (["add", "-A"], ["commit", "-qm", message]):
+        subprocess.run(
+            ["git", "-c", "user.email=ci@hoiforge", "-c", "user.name=ci", *cmd],
+            cwd=repo,
+            check=True,
+            capture_output=True,
+        )
+
+
+def test_repro_then_noop(repo):
+    first = run_in(repo, DVC, "repro", check=True)
+    assert ran(first) == {"fetch_model", "scene_check", "render_dataset"}
+    metrics = json.loads((repo / "artifacts/box_lift/scene_check/metrics.json").read_text())
+    assert metrics["episodes"] == 1 and metrics["stood_rate"] == 1.0
+    from pipeline.artifacts.lerobot_io import open_lerobot_dataset
+
+    ds = open_lerobot_dataset(repo / "artifacts/box_lift/render_dataset/lerobot")
+    assert ds.meta.total_episodes == 1 and "observation.images.ego" in ds.features
+    assert ds[0]["action"].shape[0] == 23
+    second = run_in(repo, DVC, "repro", check=True)
+    assert ran(second) == set()
+    assert "up to date" in second.stdout
+    commit(repo, "repro")
+
+
+def test_conf_change_reruns_only_the_stages_that_read_it(repo):
+    smoke = repo / "conf/profile/smoke.yaml"
+    smoke.write_text(smoke.read_text().replace("image_height: 64", "image_height: 48"))
+    run_in(repo, PY, "scripts/compose_params.py", "profile=smoke", check=True)
+    proc = run_in(repo, DVC, "repro", check=True)
+    assert ran(proc) == {"render_dataset"}
+    commit(repo, "smaller images")
+
+
+def test_exp_run_set_param_task(repo):
+    proc = run_in(repo, DVC, "exp", "run", "-S", "task=push_button", "-S", "profile=smoke", check=True)
+    assert {"scene_check", "render_dataset"} <= ran(proc)
+    metrics = json.loads((repo / "artifacts/push_button/scene_check/metrics.json").read_text())
+    assert metrics["task"] == "push_button" and metrics["stood_rate"] == 1.0
+    params = (repo / "params.yaml").read_text()
+    assert "name: push_button" in params and "button_press" in params
+
+
+def test_exp_run_set_param_profile(repo):
+    proc = run_in(
+        repo,
+        DVC,
+        "exp",
+        "run",
+        "-S",
+        "profile=default",
+        "-S",
+        "scene_check.episodes=1",
+        "-S",
+        "scene_check.duration_s=0.5",
+        check=True,
+    )
+    assert "scene_check" in ran(proc)
+    assert "profile_name: default" in (repo / "params.yaml").read_text()
+
+
+def test_queued_sweep(repo):
+    run_in(
+        repo,
+        DVC,
+        "exp",
+        "run",
+        "--queue",
+        "-S",
+        "profile=smoke",
+        "-S",
+        "scene_check.duration_s=0.4,0.6",
+        check=True,
+    )
+    run_in(repo, DVC, "queue", "start", "--jobs", "1", check=True)
+    import time
+
+    deadline = time.time() + 600
+    while time.time() < deadline:
+        status = run_in(repo, DVC, "queue", "status").stdout
+        if "Queued" not in status and "Running" not in status:
+            break
+        time.sleep(3)
+    status = run_in(repo, DVC, "queue", "status").stdout
+    assert status.count("Success") >= 2, status
+    show = run_in(repo, DVC, "exp", "show", "--json", check=True).stdout
+    assert "0.4" in show and "0.6" in show

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import re
 from pathlib import Path
 
@@ -71,10 +72,8 @@ def yaml_error_line(exc: yaml.YAMLError) -> str:
     if mark is None:
         return f"conf/: invalid YAML: {problem}"
     path = Path(mark.name)
-    try:
+    with contextlib.suppress(ValueError):
         path = path.resolve().relative_to(CONF_DIR.parent)
-    except ValueError:
-        pass
     return f"{path}: invalid YAML at line {mark.line + 1}, column {mark.column + 1}: {problem}"
 
 

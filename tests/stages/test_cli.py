@@ -98,7 +98,8 @@ def test_standalone_run_then_truncated_episode(project):
     proc = run_in(project, PY, "-m", "stages.render_dataset", "task=push_button", "profile=smoke")
     _one_line_error(proc, episodes[0].name, "truncated")
     rendered = project / "artifacts" / "push_button" / "render_dataset"
-    assert not [p for p in rendered.rglob("*") if p.is_file()] if rendered.exists() else True
+    leftovers = [p for p in rendered.rglob("*") if p.is_file()] if rendered.exists() else []
+    assert not leftovers, leftovers
 
 
 def test_multirun_writes_deterministic_sweep_folders(project):

@@ -303,6 +303,10 @@ sim:
   - 1.0
   - 0.005
   - 0.0001
+control:
+  locomotion: {}
+  collision: {}
+  ik: {}
 scene_check:
   episodes: 3
   duration_s: 3.0

@@ -4,6 +4,7 @@ defaults:
   - task: box_lift
   - robot: g1
   - sim: default
+  - control: default
   - scene_check: default
   - render_dataset: default
   - profile: default  # last, so a profile overrides any stage's settings

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from omegaconf import MISSING
 
 from pipeline.config.stages import RenderDatasetConfig, SceneCheckConfig
+from pipeline.control.config import ControlConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
 from pipeline.task.schema import TaskConfig
@@ -26,5 +27,6 @@ class RootConfig:
     task: TaskConfig = field(default_factory=TaskConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     sim: SimConfig = field(default_factory=SimConfig)
+    control: ControlConfig = field(default_factory=ControlConfig)
     scene_check: SceneCheckConfig = field(default_factory=SceneCheckConfig)
     render_dataset: RenderDatasetConfig = field(default_factory=RenderDatasetConfig)

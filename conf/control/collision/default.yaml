@@ -1,0 +1,1 @@
+# conf/control/collision: see pipeline/control/collision/config.py

@@ -1,0 +1,6 @@
+# Whole-body control of the G1: lower-body locomotion, whole-body IK, sphere collision model.
+defaults:
+  - locomotion: default
+  - collision: default
+  - ik: default
+  - _self_

@@ -1,0 +1,1 @@
+# conf/control/ik: see pipeline/control/ik/config.py

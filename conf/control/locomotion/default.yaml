@@ -1,0 +1,1 @@
+# conf/control/locomotion: see pipeline/control/locomotion/config.py

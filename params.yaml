@@ -306,7 +306,40 @@ sim:
 control:
   locomotion: {}
   collision: {}
-  ik: {}
+  ik:
+    iterations: 60
+    position_tolerance: 0.01
+    orientation_tolerance_deg: 8.0
+    orientation_weight: 0.3
+    trunk_weight: 0.05
+    com_margin: 0.02
+    regularization: 0.0001
+    joint_sets:
+    - name: arm
+      joints:
+      - .*_(shoulder_.*|elbow|wrist_.*)_joint
+      floating_base: false
+    - name: arm_torso
+      joints:
+      - .*_(shoulder_.*|elbow|wrist_.*)_joint
+      - waist_.*
+      floating_base: false
+    - name: arm_legs
+      joints:
+      - .*_(shoulder_.*|elbow|wrist_.*)_joint
+      - .*_(hip|knee|ankle)_.*
+      floating_base: true
+    - name: full_body
+      joints:
+      - .*
+      floating_base: true
+    displacement:
+    - joints: .*_(hip|knee|ankle)_.*
+      weight: 0.01
+    - joints: waist_.*
+      weight: 0.005
+    - joints: .*
+      weight: 0.001
 scene_check:
   episodes: 3
   duration_s: 3.0

@@ -1,0 +1,93 @@
+"""Whole-body IK: reachable targets are reached with the smallest joint set, unreachable ones
+are reported as such, the feet stay put and the CoM stays over them."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from pipeline.control.ik.solver import PalmTarget, WholeBodyIK
+from pipeline.sim.env import SimEnv
+
+
+@pytest.fixture(scope="module")
+def setup(scenes):
+    cfg, scene = scenes("box_lift")
+    env = SimEnv(scene)
+    env.reset(None)
+    return cfg, scene, env, WholeBodyIK(scene, cfg.control.ik, cfg.robot)
+
+
+def _site(model, data, name):
+    return data.site_xpos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)].copy()
+
+
+def _fk_palms(scene, qpos, changes: dict[str, float]):
+    data = mujoco.MjData(scene.model)
+    data.qpos[:] = qpos
+    for name, value in changes.items():
+        data.qpos[scene.robot.qpos_adr[scene.robot.joint_names.index(name)]] = value
+    mujoco.mj_kinematics(scene.model, data)
+    return data
+
+
+def test_arm_reachable_target_uses_the_arm_only(setup):
+    cfg, scene, env, ik = setup
+    q0 = env.data.qpos.copy()
+    rng = np.random.default_rng(0)
+    arm = [n for n in scene.robot.joint_names if n.startswith("right_") and ("shoulder" in n or "elbow" in n)]
+    for _ in range(5):
+        changes = {
+            n: q0[scene.robot.qpos_adr[scene.robot.joint_names.index(n)]] + rng.uniform(-0.3, 0.3)
+            for n in arm
+        }
+        data = _fk_palms(scene, q0, changes)
+        target = PalmTarget("right_palm", _site(scene.model, data, "right_palm"))
+        result = ik.solve(q0, [target])
+        assert result.success, result.reason
+        assert result.joint_set == "arm"
+        assert result.position_errors["right_palm"] <= cfg.control.ik.position_tolerance
+        untouched = [
+            a
+            for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True)
+            if not n.startswith("right_")
+        ]
+        assert np.allclose(result.qpos[untouched], q0[untouched])
+
+
+def test_higher_target_escalates_and_keeps_feet_and_com(setup):
+    _, scene, env, ik = setup
+    q0 = env.data.qpos.copy()
+    palm = _site(scene.model, env.data, "right_palm")
+    result = ik.solve(q0, [PalmTarget("right_palm", palm + [0.2, 0.0, 0.3])])
+    assert result.success, result.reason
+    assert result.joint_set != "arm" and result.tried[0] == "arm"
+    data = mujoco.MjData(scene.model)
+    data.qpos[:] = result.qpos
+    mujoco.mj_kinematics(scene.model, data)
+    for foot in ("left_foot", "right_foot"):
+        assert np.allclose(_site(scene.model, data, foot), _site(scene.model, env.data, foot), atol=2e-3)
+    mujoco.mj_comPos(scene.model, data)
+    com = data.subtree_com[scene.robot.base_body][:2]
+    feet = np.array([_site(scene.model, data, f)[:2] for f in ("left_foot", "right_foot")])
+    assert feet[:, 0].min() - 0.1 < com[0] < feet[:, 0].max() + 0.1
+    assert feet[:, 1].min() < com[1] < feet[:, 1].max()
+
+
+def test_unreachable_target_is_reported(setup):
+    _, scene, env, ik = setup
+    q0 = env.data.qpos.copy()
+    palm = _site(scene.model, env.data, "right_palm")
+    result = ik.solve(q0, [PalmTarget("right_palm", palm + [1.5, 0.0, 0.0])])
+    assert not result.success
+    assert result.reason.startswith("unreachable")
+    assert result.tried == [s.name for s in ik.cfg.joint_sets]
+
+
+def test_reject_hook_turns_a_solution_down(setup):
+    _, scene, env, ik = setup
+    q0 = env.data.qpos.copy()
+    palm = _site(scene.model, env.data, "left_palm")
+    result = ik.solve(q0, [PalmTarget("left_palm", palm + [0.03, 0, 0.03])], reject=lambda q: "collides")
+    assert not result.success and "collides" in result.reason

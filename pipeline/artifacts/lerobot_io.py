@@ -69,6 +69,9 @@ def features_for(
     return features
 
 
+MIN_VIDEO_SIZE = 32
+
+
 class LeRobotWriter:
     """Writes a LeRobot v3 dataset to ``root``, which appears only on successful close.
 
@@ -110,6 +113,14 @@ class LeRobotWriter:
             for ft in self.features.values():
                 if ft["dtype"] == "video":
                     ft["dtype"] = "image"
+        for key, ft in self.features.items():
+            # The AV1 encoder (SVT-AV1) kills the process on frames below 32 px (measured).
+            if ft["dtype"] == "video" and min(ft["shape"][:2]) < MIN_VIDEO_SIZE:
+                raise ArtifactError(
+                    self.root,
+                    f"{key}: video frames must be at least {MIN_VIDEO_SIZE} px a side "
+                    f"(got {tuple(ft['shape'][:2])}); use larger images or use_videos=False",
+                )
         self.num_episodes = 0
         self._dataset: LeRobotDataset | None = None
         self._stack: contextlib.ExitStack | None = None

@@ -47,7 +47,7 @@ class StateRecorder:
     def __init__(self, writer: EpisodeWriter, env: SimEnv):
         m = env.model
         self.w, self.env = writer, env
-        self.qpos_names = _qpos_names(m)
+        self.qpos_names = qpos_names(m)
         self.qvel_names = [f"dof{i}" for i in range(m.nv)]
         self.ctrl_names = _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu, "act")
         self.body_ids = list(range(1, m.nbody))
@@ -64,7 +64,7 @@ class StateRecorder:
         self.w.add_stream_sample(ACTION, self.env.time, action, names=ACTION_NAMES)
 
 
-def _qpos_names(m) -> list[str]:
+def qpos_names(m) -> list[str]:
     names = [f"qpos{i}" for i in range(m.nq)]
     suffix = {
         mujoco.mjtJoint.mjJNT_FREE: ["x", "y", "z", "qw", "qx", "qy", "qz"],

@@ -176,3 +176,12 @@ def test_missing_video_file_is_reported_not_downloaded(dataset, tmp_path, offlin
         mp4.unlink()
     with pytest.raises(ArtifactError, match=r"incomplete LeRobot dataset \(episode 0: no videos/"):
         open_lerobot_dataset(copy)
+
+
+def test_tiny_video_frames_are_refused_before_encoding(tmp_path):
+    from pipeline.artifacts.errors import ArtifactError
+
+    feats = features_for(["a"], ["b"], {"ego": (16, 16)})
+    with pytest.raises(ArtifactError, match="at least 32 px"):
+        LeRobotWriter(tmp_path / "ds", "hoiforge/test", 25, feats)
+    assert not (tmp_path / "ds").exists()

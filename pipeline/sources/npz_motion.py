@@ -122,8 +122,8 @@ def motion_to_episode(m: Motion, scene, meta: EpisodeMeta, object_name: str | No
     meta.extra |= {"source": "npz_motion", "object": object_name, "motion_joint_names": m.joint_names,
                    "motion_body_names": m.body_names, "fps": m.fps,
                    "columns": {"base_qpos": a, "base_dof": v,
-                               "qpos": {n: int(c) for n, c in zip(r.joint_names, r.qpos_adr, strict=True)},
-                               "dof": {n: int(c) for n, c in zip(r.joint_names, r.dof_adr, strict=True)}}}  # fmt: skip
+                               "qpos": dict(zip(r.joint_names, map(int, r.qpos_adr), strict=True)),
+                               "dof": dict(zip(r.joint_names, map(int, r.dof_adr), strict=True))}}  # fmt: skip
     body_vel = np.concatenate([m.body_lin_vel_w, m.body_ang_vel_w], axis=2).reshape(len(t), -1)
     vel_names = [f"{b}:{k}" for b in m.body_names for k in ("vx", "vy", "vz", "wx", "wy", "wz")]
     streams = {

@@ -96,5 +96,5 @@ def test_bad_npz_names_file_and_key(tmp_path, scenes):
     with pytest.raises(ArtifactError, match=r"broken.npz: npz motion lacks key\(s\) body_quat_w"):
         load_motion(tmp_path / "broken.npz")
     (tmp_path / "junk.npz").write_text("not an npz")
-    with pytest.raises(ArtifactError, match="junk.npz: not a readable npz"):
+    with pytest.raises(ArtifactError, match=r"junk\.npz: not a readable npz"):
         load_motion(tmp_path / "junk.npz")

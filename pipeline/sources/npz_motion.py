@@ -119,11 +119,19 @@ def motion_to_episode(m: Motion, scene, meta: EpisodeMeta, object_name: str | No
         pos = np.concatenate([pos, m.object_pos_w[:, None]], axis=1)
         quat = np.concatenate([quat, m.object_quat_w[:, None]], axis=1)
     meta.kinematic = True
-    meta.extra |= {"source": "npz_motion", "object": object_name, "motion_joint_names": m.joint_names,
-                   "motion_body_names": m.body_names, "fps": m.fps,
-                   "columns": {"base_qpos": a, "base_dof": v,
-                               "qpos": dict(zip(r.joint_names, map(int, r.qpos_adr), strict=True)),
-                               "dof": dict(zip(r.joint_names, map(int, r.dof_adr), strict=True))}}  # fmt: skip
+    meta.extra |= {
+        "source": "npz_motion",
+        "object": object_name,
+        "motion_joint_names": m.joint_names,
+        "motion_body_names": m.body_names,
+        "fps": m.fps,
+        "columns": {
+            "base_qpos": a,
+            "base_dof": v,
+            "qpos": dict(zip(r.joint_names, map(int, r.qpos_adr), strict=True)),
+            "dof": dict(zip(r.joint_names, map(int, r.dof_adr), strict=True)),
+        },
+    }
     body_vel = np.concatenate([m.body_lin_vel_w, m.body_ang_vel_w], axis=2).reshape(len(t), -1)
     vel_names = [f"{b}:{k}" for b in m.body_names for k in ("vx", "vy", "vz", "wx", "wy", "wz")]
     streams = {

@@ -1,1 +1,44 @@
 # conf/control/locomotion: see pipeline/control/locomotion/config.py
+# Lower-body controller: placo WalkPatternGenerator gait + DynamicsSolver torques on the state
+# measured from MuJoCo. The gait and task values are the ones DESIGN.md measured to walk.
+gait:
+  single_support_s: 0.40
+  double_support_ratio: 0.25
+  startend_double_support_ratio: 1.0
+  single_support_timesteps: 8
+  com_height: 0.66
+  foot_height: 0.06
+  foot_rise_ratio: 0.2
+  feet_spacing: 0.24
+  zmp_margin: 0.02
+  planned_steps: 8
+  stop_steps: 2
+  replan_period_s: 0.1
+  max_step_forward: 0.22
+  max_step_backward: 0.12
+  max_step_lateral: 0.10
+  max_step_yaw: 0.35
+  command_deadband: [0.01, 0.01, 0.02]
+solver:
+  feet: {kp: 300.0, weight: 10.0}
+  contact: {length: 0.17, width: 0.07, mu: 0.8, weight_moments: 1.0e-3}
+  com: {kp: 100.0, weight: 1.0}
+  pelvis_orientation: {kp: 300.0, weight: 1.0}
+  pelvis_height: {kp: 100.0, weight: 1.0}
+  upper_body: {kp: 200.0, weight: 1.0}
+  posture: {kp: 100.0, weight: 1.0e-3}
+  torque_limits: true
+  joint_limits: false
+stand:
+  pelvis_height_range: [0.50, 0.78]
+  pelvis_height_rate: 0.15
+  walk_pelvis_height_min: 0.66
+push_recovery:
+  enabled: true
+  gain: 1.0
+  deadband: 0.02
+  max_offset: [0.12, 0.10]
+fall:
+  min_pelvis_height: 0.3
+  foot_bodies: [left_ankle_roll_link, right_ankle_roll_link]
+  check_every: 5

@@ -1,10 +1,94 @@
-"""Schema of ``conf/control/locomotion``."""
+"""Schema of ``conf/control/locomotion``: the lower-body controller (values in the YAML)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from omegaconf import MISSING
+
+
+@dataclass
+class GaitConfig:
+    """placo WalkPatternGenerator parameters and the replanning schedule."""
+
+    single_support_s: float = MISSING
+    double_support_ratio: float = MISSING  # double support duration over single support duration
+    startend_double_support_ratio: float = MISSING  # first/last double support, same ratio
+    single_support_timesteps: int = MISSING  # LIPM resolution; the replanning QP grows with it
+    com_height: float = MISSING  # m, LIPM pendulum height
+    foot_height: float = MISSING  # m, swing apex
+    foot_rise_ratio: float = MISSING
+    feet_spacing: float = MISSING  # m, lateral distance between the feet
+    zmp_margin: float = MISSING  # m inside the support polygon
+    planned_steps: int = MISSING  # footsteps planned ahead at each replan
+    stop_steps: int = MISSING  # footsteps planned when the command goes to zero
+    replan_period_s: float = MISSING  # replans happen only in single support, at most this often
+    max_step_forward: float = MISSING  # m per step
+    max_step_backward: float = MISSING
+    max_step_lateral: float = MISSING
+    max_step_yaw: float = MISSING  # rad per step
+    command_deadband: list[float] = MISSING  # [vx, vy, yaw_rate] below which the robot stands
+
+
+@dataclass
+class TaskGains:
+    kp: float = MISSING
+    weight: float = MISSING
+
+
+@dataclass
+class ContactConfig:
+    length: float = MISSING  # m, planar contact rectangle along the foot
+    width: float = MISSING
+    mu: float = MISSING
+    weight_moments: float = MISSING  # regularisation of contact moments in the QP
+
+
+@dataclass
+class SolverConfig:
+    """Tasks of placo's DynamicsSolver (inverse-dynamics QP on the measured state)."""
+
+    feet: TaskGains = field(default_factory=TaskGains)
+    contact: ContactConfig = field(default_factory=ContactConfig)
+    com: TaskGains = field(default_factory=TaskGains)  # horizontal CoM, fed the planned pos+vel
+    pelvis_orientation: TaskGains = field(default_factory=TaskGains)
+    pelvis_height: TaskGains = field(default_factory=TaskGains)
+    upper_body: TaskGains = field(default_factory=TaskGains)  # joint targets given by the caller
+    posture: TaskGains = field(default_factory=TaskGains)  # weak regulariser toward home (legs)
+    torque_limits: bool = MISSING
+    joint_limits: bool = MISSING  # on, the first solve is infeasible (DESIGN.md)
+
+
+@dataclass
+class StandConfig:
+    pelvis_height_range: list[float] = MISSING  # m, commanded pelvis heights are clipped to it
+    pelvis_height_rate: float = MISSING  # m/s, slew rate of the pelvis height target
+    walk_pelvis_height_min: float = MISSING  # m, below it walking commands are ignored
+
+
+@dataclass
+class PushRecoveryConfig:
+    """Footstep adaptation from the measured-vs-planned DCM error (capture-point feedback)."""
+
+    enabled: bool = MISSING
+    gain: float = MISSING  # next footstep offset per metre of DCM error
+    deadband: float = MISSING  # m, errors below this do not move the footstep
+    max_offset: list[float] = MISSING  # m, [forward, lateral] bound on the offset
+
+
+@dataclass
+class FallConfig:
+    min_pelvis_height: float = MISSING  # m
+    foot_bodies: list[str] = MISSING  # robot bodies allowed to touch the floor
+    check_every: int = MISSING  # control ticks between floor-contact checks
 
 
 @dataclass
 class LocomotionConfig:
-    """Lower-body controller settings (fields added with the controller)."""
+    """Lower-body controller settings."""
+
+    gait: GaitConfig = field(default_factory=GaitConfig)
+    solver: SolverConfig = field(default_factory=SolverConfig)
+    stand: StandConfig = field(default_factory=StandConfig)
+    push_recovery: PushRecoveryConfig = field(default_factory=PushRecoveryConfig)
+    fall: FallConfig = field(default_factory=FallConfig)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pipeline.sim.layout import PlanarPose, sample_layout, sample_robot_pose
+from pipeline.sim.layout import PlanarPose, apply_entity_pose, sample_layout, sample_robot_pose
 from pipeline.sim.scene import Scene
 from pipeline.sim.spatial import yaw_quat
 
@@ -73,15 +73,7 @@ class SimEnv:
         return self.last_reset
 
     def set_entity_pose(self, qpos: np.ndarray, name: str, pose: PlanarPose) -> None:
-        """Objects move through their free joint (in ``qpos``); fixtures by model pose."""
-        ent = self.scene.entities[name]
-        quat = yaw_quat(pose.yaw)
-        if ent.free_qpos_adr is not None:
-            qpos[ent.free_qpos_adr : ent.free_qpos_adr + 3] = pose.pos
-            qpos[ent.free_qpos_adr + 3 : ent.free_qpos_adr + 7] = quat
-        else:
-            self.model.body_pos[ent.body_id] = pose.pos
-            self.model.body_quat[ent.body_id] = quat
+        apply_entity_pose(self.scene, qpos, name, pose)
 
     def step(self, ctrl: np.ndarray | None = None, n: int = 1) -> None:
         if ctrl is not None:

@@ -63,3 +63,18 @@ def sample_robot_pose(task: TaskConfig, rng: np.random.Generator | None) -> Plan
     d, dyaw = _offset(start.randomize, rng, rng is None)
     pos = np.array([start.pos[0] + d[0], start.pos[1] + d[1], 0.0])
     return PlanarPose(pos=pos, yaw=math.radians(start.yaw_deg) + dyaw)
+
+
+def apply_entity_pose(scene, qpos: np.ndarray, name: str, pose: PlanarPose) -> None:
+    """Objects move through their free joint (in ``qpos``); fixtures through the model's
+    body pose (they have no joint), which is why episodes record the layout."""
+    from pipeline.sim.spatial import yaw_quat
+
+    ent = scene.entities[name]
+    quat = yaw_quat(pose.yaw)
+    if ent.free_qpos_adr is not None:
+        qpos[ent.free_qpos_adr : ent.free_qpos_adr + 3] = pose.pos
+        qpos[ent.free_qpos_adr + 3 : ent.free_qpos_adr + 7] = quat
+    else:
+        scene.model.body_pos[ent.body_id] = pose.pos
+        scene.model.body_quat[ent.body_id] = quat

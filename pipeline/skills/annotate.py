@@ -1,0 +1,73 @@
+"""Annotating a source demo: timeline -> segments -> DAG -> the skills document."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+import numpy as np
+
+from pipeline.artifacts.episode import Episode
+from pipeline.skills.dag import build_dag
+from pipeline.skills.object_frames import poses_in_object
+from pipeline.skills.segment import SegmentParams, apply_overrides, segment_skills
+from pipeline.skills.timeline import Timeline, build_timeline
+
+
+def intervals(mask: np.ndarray) -> list[list[int]]:
+    """[[first, last], ...] frame intervals where ``mask`` is true."""
+    out, start = [], None
+    for i, m in enumerate(mask):
+        if m and start is None:
+            start = i
+        if not m and start is not None:
+            out.append([start, i - 1])
+            start = None
+    if start is not None:
+        out.append([start, len(mask) - 1])
+    return out
+
+
+def annotate(
+    episode: Episode, scene, params: SegmentParams, overrides: dict, source: str, object_speed: float
+) -> dict:
+    """The skills document (see ``pipeline.artifacts.skills_file``) for ``episode``."""
+    task = scene.task
+    where = f"tasks/{task.name}.yaml"
+    dag = build_dag(task.skills, where)
+    ees = sorted({e for s in task.skills for e in s.end_effectors})
+    objects = sorted({s.object for s in task.skills} | {o.name for o in task.objects})
+    fixtures = [f.name for f in task.fixtures]
+    tl: Timeline = build_timeline(episode, scene, ees, objects, fixtures, source)
+    segments = segment_skills(tl, task.skills, dag, params, f"{source}")
+    if overrides:
+        apply_overrides(segments, overrides, f"{source} (overrides)")
+    dt = float(np.median(np.diff(tl.t)))
+    skills = []
+    for seg in segments:
+        doc = asdict(seg)
+        doc["frame_range"] = [seg.approach_start, seg.end]
+        doc.pop("end")
+        doc["ee_poses_in_object"] = {
+            e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end).tolist()
+            for e in seg.end_effectors
+        }
+        skills.append(doc)
+    motion = {}
+    for o in objects:
+        speed = np.linalg.norm(np.diff(tl.obj_pos[o], axis=0, prepend=tl.obj_pos[o][:1]), axis=1) / dt
+        motion[o] = intervals(speed > object_speed)
+    fixture_contact = {
+        f"{o}|{f}": intervals(d <= params.contact_dist) for (o, f), d in tl.fixture_dist.items()
+    }
+    return {
+        "task": task.name,
+        "episode": source,
+        "kinematic": episode.meta.kinematic,
+        "rate_hz": 1.0 / dt,
+        "frames": len(tl.t),
+        "skills": skills,
+        "dag": {"nodes": dag.nodes, "edges": [list(e) for e in dag.edges], "groups": dag.groups,
+                "order": dag.order},
+        "object_motion": motion,
+        "object_fixture_contact": fixture_contact,
+    }  # fmt: skip

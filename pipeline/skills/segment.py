@@ -1,0 +1,138 @@
+"""Automatic skill segmentation from an episode's geometry timeline.
+
+For each declared skill (in DAG order), on its end-effectors and reference object:
+contact onset is the first frame after the end-effectors' previous skill where every
+end-effector is within ``contact_dist`` of the object; release is the last frame of that
+contact (a gap shorter than ``min_gap`` frames does not end it); approach starts when the
+end-effector last left rest (speed above ``rest_speed``) before the onset, not earlier than
+the end of its previous skill. The task's declared labels are never read.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pipeline.skills.dag import SkillDAG, SkillGraphError
+from pipeline.skills.timeline import Timeline
+from pipeline.task.schema import SkillSpec
+
+
+@dataclass
+class Segment:
+    name: str
+    end_effectors: list[str]
+    object: str
+    approach_start: int
+    contact_onset: int
+    release: int
+    end: int  # last frame of the segment (the release frame)
+    automatic: dict[str, bool] = field(default_factory=lambda: dict.fromkeys(
+        ("approach_start", "contact_onset", "release"), True))  # fmt: skip
+
+
+@dataclass
+class SegmentParams:
+    contact_dist: float  # m
+    rest_speed: float  # m/s
+    min_rest: int  # frames of rest that count as "at rest"
+    min_gap: int  # frames
+
+
+def _contact_mask(tl: Timeline, skill: SkillSpec, p: SegmentParams) -> np.ndarray:
+    masks = [tl.hand_dist[(e, skill.object)] <= p.contact_dist for e in skill.end_effectors]
+    return np.logical_and.reduce(masks)
+
+
+def _close_gaps(mask: np.ndarray, min_gap: int) -> np.ndarray:
+    out = mask.copy()
+    idx = np.flatnonzero(mask)
+    for a, b in zip(idx[:-1], idx[1:], strict=True):
+        if 1 < b - a <= min_gap:
+            out[a:b] = True
+    return out
+
+
+def _last_rest_end(rest: np.ndarray, min_len: int) -> int | None:
+    """Index of the last frame of the last run of at least ``min_len`` resting frames
+    (slowing down just before contact is not rest)."""
+    end, run = None, 0
+    for i, r in enumerate(rest):
+        run = run + 1 if r else 0
+        if run >= min_len:
+            end = i
+    return end
+
+
+def apply_overrides(segments: list[Segment], overrides: dict, where: str) -> None:
+    """Pin (``{frame: N}``) or shift (``{shift: K}``) any boundary; records what was manual."""
+    by_name = {s.name: s for s in segments}
+    for name, fields in overrides.items():
+        if name not in by_name:
+            raise SkillGraphError(f"{where}: override for unknown skill '{name}'")
+        seg = by_name[name]
+        for key, change in fields.items():
+            if key not in seg.automatic:
+                raise SkillGraphError(f"{where}: {name}.{key}: not a boundary ({', '.join(seg.automatic)})")
+            if set(change) - {"frame", "shift"} or len(change) != 1:
+                raise SkillGraphError(f"{where}: {name}.{key}: give exactly one of frame / shift")
+            value = change["frame"] if "frame" in change else getattr(seg, key) + change["shift"]
+            setattr(seg, key, int(value))
+            seg.automatic[key] = False
+        seg.end = seg.release
+    check_segments(segments, where)
+
+
+def segment_skills(
+    tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: SegmentParams, where: str
+) -> list[Segment]:
+    by_name = {s.name: s for s in skills}
+    free_from = dict.fromkeys({e for s in skills for e in s.end_effectors}, 0)
+    dt = np.diff(tl.t, prepend=tl.t[0] - (tl.t[1] - tl.t[0]))
+    out = []
+    for name in dag.order:
+        skill = by_name[name]
+        start = max(free_from[e] for e in skill.end_effectors)
+        mask = _close_gaps(_contact_mask(tl, skill, p), p.min_gap)
+        hits = np.flatnonzero(mask[start:])
+        if not len(hits):
+            closest = min(float(tl.hand_dist[(e, skill.object)][start:].min()) for e in skill.end_effectors)
+            raise SkillGraphError(
+                f"{where}: skill '{name}' never happens: {'+'.join(skill.end_effectors)} never within "
+                f"{p.contact_dist} m of '{skill.object}' after frame {start} (closest {closest:.3f} m)"
+            )
+        onset = start + int(hits[0])
+        off = np.flatnonzero(~mask[onset:])
+        release = onset + int(off[0]) - 1 if len(off) else len(mask) - 1
+        approaches = []
+        for e in skill.end_effectors:
+            speed = np.linalg.norm(np.diff(tl.ee_pos[e], axis=0, prepend=tl.ee_pos[e][:1]), axis=1) / dt
+            last_rest = _last_rest_end(speed[start : onset + 1] < p.rest_speed, p.min_rest)
+            # The approach starts at the first moving frame after the last rest before onset.
+            approaches.append(start + last_rest + 1 if last_rest is not None else start)
+        # A multi-hand skill starts when its first hand sets off.
+        approach = min(min(approaches), onset)
+        out.append(Segment(name, list(skill.end_effectors), skill.object, approach, onset, release, release))
+        for e in skill.end_effectors:
+            free_from[e] = release + 1
+    check_segments(out, where)
+    return out
+
+
+def check_segments(segments: list[Segment], where: str) -> None:
+    """Segments on one end-effector must not overlap; each must be ordered in itself."""
+    for s in segments:
+        if not s.approach_start <= s.contact_onset <= s.release:
+            raise SkillGraphError(
+                f"{where}: skill '{s.name}': frames out of order (approach {s.approach_start}, "
+                f"onset {s.contact_onset}, release {s.release})"
+            )
+    for i, a in enumerate(segments):
+        for b in segments[i + 1 :]:
+            shared = set(a.end_effectors) & set(b.end_effectors)
+            if shared and a.approach_start <= b.end and b.approach_start <= a.end:
+                raise SkillGraphError(
+                    f"{where}: skills '{a.name}' (frames {a.approach_start}-{a.end}) and '{b.name}' "
+                    f"(frames {b.approach_start}-{b.end}) overlap on {', '.join(sorted(shared))}"
+                )

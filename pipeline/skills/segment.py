@@ -10,6 +10,7 @@ the end of its previous skill. The task's declared labels are never read.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -48,7 +49,7 @@ def _contact_mask(tl: Timeline, skill: SkillSpec, p: SegmentParams) -> np.ndarra
 def _close_gaps(mask: np.ndarray, min_gap: int) -> np.ndarray:
     out = mask.copy()
     idx = np.flatnonzero(mask)
-    for a, b in zip(idx[:-1], idx[1:], strict=True):
+    for a, b in itertools.pairwise(idx):
         if 1 < b - a <= min_gap:
             out[a:b] = True
     return out

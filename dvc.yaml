@@ -14,7 +14,15 @@ stages:
     deps:
       - stages/scene_check.py
       - stages/runner.py
-      - pipeline
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/control
+      - pipeline/artifacts
       - assets/g1
     params:
       - artifacts_root
@@ -39,7 +47,15 @@ stages:
     deps:
       - stages/render_dataset.py
       - stages/runner.py
-      - pipeline
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/control
+      - pipeline/artifacts
       - assets/g1
       - artifacts/${task.name}/scene_check/episodes
     params:

@@ -3,4 +3,5 @@ defaults:
   - locomotion: default
   - collision: default
   - ik: default
+  - facade: default
   - _self_

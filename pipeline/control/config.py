@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from pipeline.control.collision.config import CollisionConfig
+from pipeline.control.facade.config import FacadeConfig
 from pipeline.control.ik.config import IKConfig
 from pipeline.control.locomotion.config import LocomotionConfig
 
@@ -14,3 +15,4 @@ class ControlConfig:
     locomotion: LocomotionConfig = field(default_factory=LocomotionConfig)
     collision: CollisionConfig = field(default_factory=CollisionConfig)
     ik: IKConfig = field(default_factory=IKConfig)
+    facade: FacadeConfig = field(default_factory=FacadeConfig)

@@ -1,0 +1,16 @@
+# The controller facade later stages drive the robot through (pipeline/control/facade).
+walk_to:
+  gain_xy: 1.0
+  gain_yaw: 1.5
+  max_speed: [0.3, 0.15, 0.5]
+  min_speed: 0.05
+  position_tolerance: 0.05
+  yaw_tolerance_deg: 5.0
+  settle_s: 0.5
+reach:
+  joint_speed: 0.8
+  min_duration_s: 0.5
+  settle_s: 0.6
+  tolerance: 0.03
+contact_bodies: [left_wrist_yaw_link, right_wrist_yaw_link, left_wrist_pitch_link, right_wrist_pitch_link,
+                 left_wrist_roll_link, right_wrist_roll_link]

@@ -1,0 +1,35 @@
+"""Schema of ``conf/control/facade``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from omegaconf import MISSING
+
+
+@dataclass
+class WalkToConfig:
+    gain_xy: float = MISSING  # 1/s: commanded speed per metre of error
+    gain_yaw: float = MISSING  # 1/s
+    max_speed: list[float] = MISSING  # vx, vy (m/s), yaw rate (rad/s) magnitudes
+    min_speed: float = MISSING  # m/s: below this the command is raised (the gait's deadband)
+    position_tolerance: float = MISSING  # m
+    yaw_tolerance_deg: float = MISSING
+    settle_s: float = MISSING  # standing time after arrival before "done"
+
+
+@dataclass
+class ReachConfig:
+    joint_speed: float = MISSING  # rad/s of the fastest joint while interpolating to the IK solution
+    min_duration_s: float = MISSING
+    settle_s: float = MISSING  # hold at the target before measuring the error
+    tolerance: float = MISSING  # m palm error in physics that counts as reached
+
+
+@dataclass
+class FacadeConfig:
+    walk_to: WalkToConfig = MISSING
+    reach: ReachConfig = MISSING
+    # Robot bodies allowed to touch task entities (the hands); any other robot-entity contact
+    # ends a motion as "collided".
+    contact_bodies: list[str] = MISSING

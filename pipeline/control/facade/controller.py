@@ -1,0 +1,226 @@
+"""The controller facade: what later stages drive the robot through.
+
+Give it a base goal (``walk_to``), palm targets (``reach``), or a full hybrid action
+(``act``); it steps MuJoCo physics through the lower-body controller (which also computes the
+upper body's torques from its joint targets) and the palm adhesion actuators, and reports a
+``MotionResult``: done, fell, collided, timeout or unreachable, with the reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from pipeline.control.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
+from pipeline.control.ik.solver import PalmTarget, WholeBodyIK
+from pipeline.control.locomotion import LocomotionController
+from pipeline.sim.env import SimEnv
+from pipeline.sim.spatial import quat_yaw, rotate_z
+
+DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
+
+
+@dataclass
+class MotionResult:
+    status: str
+    reason: str = ""
+    duration_s: float = 0.0
+    details: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == DONE
+
+
+class WholeBodyController:
+    """Drives one ``SimEnv`` with the hybrid action interface.
+
+    Args:
+        env: the environment (already reset).
+        cfg: the root config (``control``, ``robot`` and ``sim`` are read).
+    """
+
+    def __init__(self, env: SimEnv, cfg):
+        self.env, self.scene = env, env.scene
+        self.cfg = cfg.control.facade
+        sim = cfg.sim
+        self.substeps = max(1, sim.physics_hz // sim.control_hz)
+        self.control_dt = self.substeps / sim.physics_hz
+        self.loco = LocomotionController(self.scene, cfg.control.locomotion, cfg.robot, sim.control_hz)
+        self._ik_args = (self.scene, cfg.control.ik, cfg.robot)
+        self._ik: WholeBodyIK | None = None
+        r = self.scene.robot
+        self._upper_idx = np.array([r.joint_names.index(j) for j in UPPER_BODY_JOINTS])
+        self._contact_ok = {
+            mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.contact_bodies
+        }
+        self._entity_bodies = {b for e in self.scene.entities.values() for b in e.subtree_body_ids}
+        self.on_tick: list[Callable[[SimEnv], None]] = []
+        self.reset()
+
+    @property
+    def ik(self) -> WholeBodyIK:
+        if self._ik is None:
+            self._ik = WholeBodyIK(*self._ik_args)
+        return self._ik
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Stand where the robot is, holding its current upper-body pose."""
+        r, d = self.scene.robot, self.env.data
+        self.loco.reset(self.env)
+        self.action = HybridAction(
+            upper_body=d.qpos[r.qpos_adr][self._upper_idx].copy(),
+            command=np.array([0.0, 0.0, 0.0, d.qpos[r.base_qpos_adr + 2]]),
+            grasp=np.zeros(2),
+        )
+
+    @property
+    def base_pose(self) -> tuple[np.ndarray, float]:
+        a = self.scene.robot.base_qpos_adr
+        q = self.env.data.qpos
+        return q[a : a + 3].copy(), quat_yaw(q[a + 3 : a + 7])
+
+    def tick(self) -> MotionResult | None:
+        """One control period of physics; a result when the motion must end."""
+        env, r = self.env, self.scene.robot
+        tau = self.loco.step(env, self.action.command, self.action.upper_body)
+        env.data.ctrl[r.motor_ids] = tau
+        env.data.ctrl[r.adhesion_ids["left"]] = self.action.grasp[0]
+        env.data.ctrl[r.adhesion_ids["right"]] = self.action.grasp[1]
+        env.step(n=self.substeps)
+        for hook in self.on_tick:
+            hook(env)
+        st = self.loco.status
+        if st.fell:
+            return MotionResult(FELL, st.fall_reason or "fell")
+        bad = self._unexpected_contact()
+        if bad:
+            return MotionResult(COLLIDED, bad)
+        return None
+
+    def _unexpected_contact(self) -> str:
+        m, d = self.scene.model, self.env.data
+        robot = set(self.scene.robot.body_ids.tolist())
+        for i in range(d.ncon):
+            c = d.contact[i]
+            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
+            for rb, eb in ((b1, b2), (b2, b1)):
+                if rb in robot and eb in self._entity_bodies and rb not in self._contact_ok:
+                    return f"{m.body(rb).name} touched {m.body(eb).name}"
+        return ""
+
+    def _run(
+        self,
+        duration_s: float,
+        until: Callable[[], bool] | None = None,
+        update: Callable[[float], None] | None = None,
+    ) -> MotionResult:
+        ticks = max(1, round(duration_s / self.control_dt))
+        for k in range(ticks):
+            if update is not None:
+                update(k * self.control_dt)
+            result = self.tick()
+            if result is not None:
+                result.duration_s = (k + 1) * self.control_dt
+                return result
+            if until is not None and until():
+                return MotionResult(DONE, duration_s=(k + 1) * self.control_dt)
+        return MotionResult(TIMEOUT if until is not None else DONE, duration_s=ticks * self.control_dt)
+
+    # --------------------------------------------------------------- motions
+    def act(self, action, duration_s: float) -> MotionResult:
+        """Hold a full hybrid action (object or 23-vector) for ``duration_s``."""
+        if not isinstance(action, HybridAction):
+            action = HybridAction.from_vector(np.asarray(action, float).reshape(ACTION_DIM))
+        self.action = action
+        return self._run(duration_s)
+
+    def stand(self, duration_s: float) -> MotionResult:
+        self.action.command[:3] = 0.0
+        return self._run(duration_s)
+
+    def walk_to(self, x: float, y: float, yaw: float, timeout_s: float) -> MotionResult:
+        """Walk until the pelvis is at (x, y) with heading ``yaw`` (world), then settle."""
+        w = self.cfg.walk_to
+        vmax = np.asarray(w.max_speed, float)
+
+        def arrived() -> bool:
+            pos, heading = self.base_pose
+            return math.hypot(x - pos[0], y - pos[1]) < w.position_tolerance and abs(
+                _wrap(yaw - heading)
+            ) < math.radians(w.yaw_tolerance_deg)
+
+        def update(_t: float) -> None:
+            pos, heading = self.base_pose
+            err = rotate_z(np.array([x - pos[0], y - pos[1], 0.0]), -heading)[:2]
+            cmd = np.clip(w.gain_xy * err, -vmax[:2], vmax[:2])
+            speed = np.linalg.norm(cmd)
+            if 0 < speed < w.min_speed and np.linalg.norm(err) > w.position_tolerance:
+                cmd *= w.min_speed / speed
+            yaw_rate = float(np.clip(w.gain_yaw * _wrap(yaw - heading), -vmax[2], vmax[2]))
+            if arrived():
+                cmd, yaw_rate = np.zeros(2), 0.0
+            self.action.command[:3] = [cmd[0], cmd[1], yaw_rate]
+
+        def settled() -> bool:
+            return arrived() and not self.loco.status.walking
+
+        result = self._run(timeout_s, until=settled, update=update)
+        self.action.command[:3] = 0.0
+        if result.ok:
+            settle = self._run(w.settle_s)
+            if not settle.ok:
+                return settle
+        pos, heading = self.base_pose
+        result.details = {"position_error": math.hypot(x - pos[0], y - pos[1]),
+                          "yaw_error_deg": math.degrees(abs(_wrap(yaw - heading)))}  # fmt: skip
+        if result.status == TIMEOUT:
+            result.reason = (
+                f"not at the goal after {timeout_s} s ({result.details['position_error']:.3f} m off)"
+            )
+        return result
+
+    def reach(self, targets: list[PalmTarget], reject=None) -> MotionResult:
+        """Move the palms to world targets: whole-body IK from the measured state, then the
+        upper-body targets and pelvis height it implies, interpolated and held in physics."""
+        r, rc = self.scene.robot, self.cfg.reach
+        qpos = self.env.data.qpos.copy()
+        sol = self.ik.solve(qpos, targets, reject=reject)
+        if not sol.success:
+            return MotionResult(UNREACHABLE, sol.reason, details={"tried": sol.tried})
+        start = self.action.upper_body.copy()
+        goal = sol.qpos[r.qpos_adr][self._upper_idx]
+        h0, h1 = float(self.action.command[3]), float(sol.qpos[r.base_qpos_adr + 2])
+        span = float(np.max(np.abs(goal - start))) if len(goal) else 0.0
+        duration = max(rc.min_duration_s, span / rc.joint_speed)
+
+        def update(t: float) -> None:
+            s = min(1.0, t / duration)
+            s = s * s * (3 - 2 * s)  # smoothstep: no velocity jumps at the ends
+            self.action.upper_body = start + s * (goal - start)
+            self.action.command[3] = h0 + s * (h1 - h0)
+
+        result = self._run(duration + rc.settle_s, update=update)
+        if not result.ok:
+            return result
+        errors = {t.site: float(np.linalg.norm(self.env.data.site_xpos[r.palm_site_ids[_side(t.site)]] - t.pos))
+                  for t in targets}  # fmt: skip
+        result.details = {"joint_set": sol.joint_set, "palm_errors": errors, "ik_errors": sol.position_errors}
+        worst = max(errors.values())
+        if worst > rc.tolerance:
+            result.status = TIMEOUT
+            result.reason = f"palm {worst:.3f} m from its target after {result.duration_s:.2f} s"
+        return result
+
+
+def _side(site: str) -> str:
+    return "left" if site.startswith("left") else "right"
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi

@@ -208,8 +208,10 @@ class WholeBodyController:
         result = self._run(duration + rc.settle_s, update=update)
         if not result.ok:
             return result
-        errors = {t.site: float(np.linalg.norm(self.env.data.site_xpos[r.palm_site_ids[_side(t.site)]] - t.pos))
-                  for t in targets}  # fmt: skip
+        palms = self.env.data.site_xpos
+        errors = {
+            t.site: float(np.linalg.norm(palms[r.palm_site_ids[_side(t.site)]] - t.pos)) for t in targets
+        }
         result.details = {"joint_set": sol.joint_set, "palm_errors": errors, "ik_errors": sol.position_errors}
         worst = max(errors.values())
         if worst > rc.tolerance:

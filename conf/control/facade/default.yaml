@@ -9,8 +9,11 @@ walk_to:
   settle_s: 0.5
 reach:
   joint_speed: 0.8
+  height_speed: 0.12
   min_duration_s: 0.5
   settle_s: 0.6
-  tolerance: 0.03
+  tolerance: 0.02
+  refine_rounds: 3
+  refine_settle_s: 0.4
 contact_bodies: [left_wrist_yaw_link, right_wrist_yaw_link, left_wrist_pitch_link, right_wrist_pitch_link,
                  left_wrist_roll_link, right_wrist_roll_link]

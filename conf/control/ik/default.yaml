@@ -5,6 +5,8 @@ orientation_tolerance_deg: 8.0
 orientation_weight: 0.3
 trunk_weight: 0.05
 com_margin: 0.02
+pelvis_level_weight: 1.0
+com_centre_weight: 0.1
 regularization: 1.0e-4
 # HumanoidMimicGen's escalating free-joint sets; the first that reaches every target wins.
 joint_sets:
@@ -20,8 +22,9 @@ joint_sets:
   - name: full_body
     joints: ['.*']
     floating_base: true
-# Moving a leg joint costs ten times an arm joint (weighted displacement).
+# Weighted joint displacement from the start (a leg joint costs ten times an arm joint).
+# A tie-breaker between solutions: weights this small leave the palm error under 1 mm.
 displacement:
-  - {joints: '.*_(hip|knee|ankle)_.*', weight: 1.0e-2}
-  - {joints: 'waist_.*', weight: 5.0e-3}
-  - {joints: '.*', weight: 1.0e-3}
+  - {joints: '.*_(hip|knee|ankle)_.*', weight: 1.0e-4}
+  - {joints: 'waist_.*', weight: 5.0e-5}
+  - {joints: '.*', weight: 1.0e-5}

@@ -21,9 +21,12 @@ class WalkToConfig:
 @dataclass
 class ReachConfig:
     joint_speed: float = MISSING  # rad/s of the fastest joint while interpolating to the IK solution
+    height_speed: float = MISSING  # m/s of the pelvis while squatting or rising
     min_duration_s: float = MISSING
     settle_s: float = MISSING  # hold at the target before measuring the error
     tolerance: float = MISSING  # m palm error in physics that counts as reached
+    refine_rounds: int = MISSING  # re-solves on the measured palm error
+    refine_settle_s: float = MISSING
 
 
 @dataclass

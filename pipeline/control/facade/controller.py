@@ -187,17 +187,52 @@ class WholeBodyController:
 
     def reach(self, targets: list[PalmTarget], reject=None) -> MotionResult:
         """Move the palms to world targets: whole-body IK from the measured state, then the
-        upper-body targets and pelvis height it implies, interpolated and held in physics."""
+        upper-body targets and pelvis height it implies, interpolated and held in physics.
+
+        The result is closed on the measured palm positions: while a palm misses its target
+        (tracking error under load, legs placed differently by the lower-body controller),
+        the IK target is shifted by the remaining error and the motion is refined, up to
+        ``reach.refine_rounds`` times.
+        """
         r, rc = self.scene.robot, self.cfg.reach
-        qpos = self.env.data.qpos.copy()
-        sol = self.ik.solve(qpos, targets, reject=reject)
-        if not sol.success:
-            return MotionResult(UNREACHABLE, sol.reason, details={"tried": sol.tried})
+        palms = self.env.data.site_xpos
+        aims = [PalmTarget(t.site, np.asarray(t.pos, float).copy(), t.rot) for t in targets]
+        total, sets, errors = 0.0, [], {}
+        for round_ in range(rc.refine_rounds + 1):
+            sol = self.ik.solve(self.env.data.qpos.copy(), aims, reject=reject)
+            if not sol.success:
+                if round_ == 0:
+                    return MotionResult(UNREACHABLE, sol.reason, details={"tried": sol.tried})
+                break  # keep the best physical result so far
+            sets.append(sol.joint_set)
+            result = self._move_to(sol.qpos, rc.settle_s if round_ == 0 else rc.refine_settle_s)
+            total += result.duration_s
+            if not result.ok:
+                result.duration_s = total
+                return result
+            errors = {t.site: float(np.linalg.norm(palms[r.palm_site_ids[_side(t.site)]] - t.pos))
+                      for t in targets}  # fmt: skip
+            if max(errors.values()) <= rc.tolerance:
+                break
+            for aim, t in zip(aims, targets, strict=True):
+                aim.pos = aim.pos + (t.pos - palms[r.palm_site_ids[_side(t.site)]])
+        result = MotionResult(DONE, duration_s=total,
+                              details={"joint_set": sets[0] if sets else None, "rounds": len(sets),
+                                       "palm_errors": errors})  # fmt: skip
+        worst = max(errors.values()) if errors else math.inf
+        if worst > rc.tolerance:
+            result.status = TIMEOUT
+            result.reason = f"palm {worst:.3f} m from its target after {total:.2f} s ({len(sets)} rounds)"
+        return result
+
+    def _move_to(self, qpos: np.ndarray, settle_s: float) -> MotionResult:
+        """Interpolate the upper-body targets and pelvis height to those of ``qpos``."""
+        r, rc = self.scene.robot, self.cfg.reach
         start = self.action.upper_body.copy()
-        goal = sol.qpos[r.qpos_adr][self._upper_idx]
-        h0, h1 = float(self.action.command[3]), float(sol.qpos[r.base_qpos_adr + 2])
+        goal = qpos[r.qpos_adr][self._upper_idx]
+        h0, h1 = float(self.action.command[3]), float(qpos[r.base_qpos_adr + 2])
         span = float(np.max(np.abs(goal - start))) if len(goal) else 0.0
-        duration = max(rc.min_duration_s, span / rc.joint_speed)
+        duration = max(rc.min_duration_s, span / rc.joint_speed, abs(h1 - h0) / rc.height_speed)
 
         def update(t: float) -> None:
             s = min(1.0, t / duration)
@@ -205,19 +240,7 @@ class WholeBodyController:
             self.action.upper_body = start + s * (goal - start)
             self.action.command[3] = h0 + s * (h1 - h0)
 
-        result = self._run(duration + rc.settle_s, update=update)
-        if not result.ok:
-            return result
-        palms = self.env.data.site_xpos
-        errors = {
-            t.site: float(np.linalg.norm(palms[r.palm_site_ids[_side(t.site)]] - t.pos)) for t in targets
-        }
-        result.details = {"joint_set": sol.joint_set, "palm_errors": errors, "ik_errors": sol.position_errors}
-        worst = max(errors.values())
-        if worst > rc.tolerance:
-            result.status = TIMEOUT
-            result.reason = f"palm {worst:.3f} m from its target after {result.duration_s:.2f} s"
-        return result
+        return self._run(duration + settle_s, update=update)
 
 
 def _side(site: str) -> str:

@@ -32,6 +32,8 @@ class IKConfig:
     orientation_weight: float = MISSING  # relative to position (1.0)
     trunk_weight: float = MISSING  # soft trunk-upright task
     com_margin: float = MISSING  # m inside the support polygon
+    pelvis_level_weight: float = MISSING  # soft: keep the pelvis level (as the walker does)
+    com_centre_weight: float = MISSING  # soft: CoM over the feet's midpoint
     regularization: float = MISSING
     joint_sets: list[JointSet] = MISSING
     # Weighted joint displacement from the starting configuration (posture tasks).

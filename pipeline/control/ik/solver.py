@@ -88,6 +88,14 @@ class WholeBodyIK:
                 solver.add_frame_task(foot, robot.get_T_world_frame(foot)).configure(foot, "hard", 1.0, 1.0)
             polygon = self._support_polygon()
             solver.add_com_polygon_constraint(polygon, cfg.com_margin).configure("com", "hard")
+            # The lower-body controller that executes the result keeps the pelvis level and
+            # the CoM over the feet's midpoint; solutions that agree with it track well.
+            level = solver.add_orientation_task("pelvis", _yaw_only(robot.get_T_world_frame("pelvis")))
+            level.configure("pelvis_level", "soft", cfg.pelvis_level_weight)
+            mid = np.mean([robot.get_T_world_frame(f)[:3, 3] for f in FEET], axis=0)
+            com = solver.add_com_task(mid)
+            com.mask.set_axises("xy")
+            com.configure("com_centre", "soft", cfg.com_centre_weight)
         if joint_set.floating_base or any(n.startswith("waist") for n in free):
             trunk = solver.add_orientation_task("trunk", np.eye(3))
             trunk.configure("trunk", "soft", cfg.trunk_weight)
@@ -160,6 +168,12 @@ class WholeBodyIK:
         )
         best.tried = tried
         return best
+
+
+def _yaw_only(T: np.ndarray) -> np.ndarray:
+    yaw = math.atan2(T[1, 0], T[0, 0])
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _convex_hull(points: list[np.ndarray]) -> list[np.ndarray]:

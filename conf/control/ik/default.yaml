@@ -3,10 +3,10 @@ iterations: 60
 position_tolerance: 0.01
 orientation_tolerance_deg: 8.0
 orientation_weight: 0.3
-trunk_weight: 0.05
+trunk_weight: 1.0e-4
 com_margin: 0.02
-pelvis_level_weight: 1.0
-com_centre_weight: 0.1
+pelvis_level_weight: 1.0e-3
+com_centre_weight: 1.0e-4
 regularization: 1.0e-4
 # HumanoidMimicGen's escalating free-joint sets; the first that reaches every target wins.
 joint_sets:
@@ -22,6 +22,7 @@ joint_sets:
   - name: full_body
     joints: ['.*']
     floating_base: true
+# Soft shaping tasks are tie-breakers: weights far below the palm tasks (1.0), or they win.
 # Weighted joint displacement from the start (a leg joint costs ten times an arm joint).
 # A tie-breaker between solutions: weights this small leave the palm error under 1 mm.
 displacement:

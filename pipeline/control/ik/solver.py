@@ -99,8 +99,11 @@ class WholeBodyIK:
         if joint_set.floating_base or any(n.startswith("waist") for n in free):
             trunk = solver.add_orientation_task("trunk", np.eye(3))
             trunk.configure("trunk", "soft", cfg.trunk_weight)
+        moving = []
         for t in targets:
-            solver.add_position_task(t.site, np.asarray(t.pos, float)).configure(f"{t.site}_pos", "soft", 1.0)
+            task = solver.add_position_task(t.site, np.asarray(t.pos, float))
+            task.configure(f"{t.site}_pos", "soft", 1.0)
+            moving.append((task, robot.get_T_world_frame(t.site)[:3, 3].copy(), np.asarray(t.pos, float)))
             if t.rot is not None:
                 solver.add_orientation_task(t.site, t.rot).configure(
                     f"{t.site}_rot", "soft", cfg.orientation_weight
@@ -114,7 +117,13 @@ class WholeBodyIK:
                 posture.set_joints({n: robot.get_joint(n) for n in names})
                 posture.configure(f"posture_{group.joints}", "soft", group.weight)
         solver.add_regularization_task(cfg.regularization)
-        for _ in range(cfg.iterations):
+        # The targets travel from the palms' start to the goal over the first half of the
+        # iterations: one big jump lands large motions in local minima.
+        ramp = max(1, cfg.iterations // 2)
+        for k in range(cfg.iterations):
+            s = min(1.0, (k + 1) / ramp)
+            for task, start, goal in moving:
+                task.target_world = start + s * (goal - start)
             solver.solve(True)
             robot.update_kinematics()
         pos_err, rot_err = {}, {}

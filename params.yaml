@@ -2,6 +2,7 @@ task:
   name: box_lift
   description: Lift the box from the table with both hands.
   prompts:
+  - Lift up the box.
   - Lift the box from the table.
   - Pick up the box on the table with both hands.
   horizon_s: 25.0
@@ -36,7 +37,7 @@ task:
     - name: top
       type: box
       size:
-      - 0.3
+      - 0.35
       - 0.6
       - 0.02
       pos:
@@ -55,7 +56,7 @@ task:
       - 0.025
       - 0.34
       pos:
-      - 0.26
+      - 0.31
       - 0.56
       - 0.34
       rgba:
@@ -70,7 +71,7 @@ task:
       - 0.025
       - 0.34
       pos:
-      - 0.26
+      - 0.31
       - -0.56
       - 0.34
       rgba:
@@ -85,7 +86,7 @@ task:
       - 0.025
       - 0.34
       pos:
-      - -0.26
+      - -0.31
       - 0.56
       - 0.34
       rgba:
@@ -100,7 +101,7 @@ task:
       - 0.025
       - 0.34
       pos:
-      - -0.26
+      - -0.31
       - -0.56
       - 0.34
       rgba:
@@ -176,6 +177,101 @@ task:
       - near_hand:
           body: box
           max_dist: 0.4
+  examples:
+  - name: lifted_in_front_of_robot
+    success: true
+    robot:
+      pos:
+      - 1.2
+      - 0.0
+    objects:
+      box:
+        pos:
+        - 1.7
+        - 0.0
+        - 1.0
+        yaw_deg: 90.0
+  - name: resting_on_table
+    success: false
+    objects:
+      box:
+        pos:
+        - 1.75
+        - 0.0
+        - 0.8195
+        yaw_deg: 90.0
+  - name: lifted_no_hand_near
+    success: false
+    objects:
+      box:
+        pos:
+        - 1.75
+        - 0.0
+        - 1.0
+        yaw_deg: 90.0
+  - name: lifted_too_little
+    success: false
+    robot:
+      pos:
+      - 1.2
+      - 0.0
+    objects:
+      box:
+        pos:
+        - 1.7
+        - 0.0
+        - 0.9
+        yaw_deg: 90.0
+  demo:
+    steps:
+    - label: approach
+      walk_to:
+        object: box
+        pos:
+        - 0.0
+        - 0.4
+        yaw_deg: -90.0
+    - label: pre_contact
+      reach:
+        object: box
+        palms:
+          left_palm:
+          - 0.26
+          - 0.02
+          - 0.1
+          right_palm:
+          - -0.26
+          - 0.02
+          - 0.1
+    - label: contact
+      reach:
+        object: box
+        palms:
+          left_palm:
+          - 0.18
+          - 0.0
+          - 0.0
+          right_palm:
+          - -0.18
+          - 0.0
+          - 0.0
+    - label: grasp
+      grasp:
+        left: 1.0
+        right: 1.0
+    - label: lift
+      move:
+        palms:
+          left_palm:
+          - 0.0
+          - 0.0
+          - 0.15
+          right_palm:
+          - 0.0
+          - 0.0
+          - 0.15
+    - label: hold
+      hold: 1.0
 robot:
   name: g1
   model:
@@ -304,15 +400,98 @@ sim:
   - 0.005
   - 0.0001
 control:
-  locomotion: {}
-  collision: {}
+  locomotion:
+    gait:
+      single_support_s: 0.4
+      double_support_ratio: 0.25
+      startend_double_support_ratio: 1.0
+      single_support_timesteps: 8
+      com_height: 0.66
+      foot_height: 0.06
+      foot_rise_ratio: 0.2
+      feet_spacing: 0.24
+      zmp_margin: 0.02
+      planned_steps: 8
+      stop_steps: 2
+      replan_period_s: 0.1
+      max_step_forward: 0.26
+      max_step_backward: 0.12
+      max_step_lateral: 0.1
+      max_step_yaw: 0.35
+      command_deadband:
+      - 0.01
+      - 0.01
+      - 0.02
+      max_accel:
+      - 0.5
+      - 0.3
+      - 1.0
+      step_tolerance: 0.01
+    solver:
+      feet:
+        kp: 300.0
+        weight: 10.0
+      contact:
+        length: 0.17
+        width: 0.07
+        mu: 0.8
+        weight_moments: 0.001
+      com:
+        kp: 100.0
+        weight: 1.0
+      pelvis_orientation:
+        kp: 300.0
+        weight: 1.0
+      pelvis_height:
+        kp: 100.0
+        weight: 1.0
+      upper_body:
+        kp: 200.0
+        weight: 1.0
+      posture:
+        kp: 100.0
+        weight: 0.001
+      torque_limits: true
+      joint_limits: false
+    stand:
+      pelvis_height_range:
+      - 0.5
+      - 0.78
+      pelvis_height_rate: 0.15
+      walk_pelvis_height_min: 0.66
+    push_recovery:
+      enabled: true
+      gain: 1.0
+      deadband: 0.04
+      max_offset:
+      - 0.12
+      - 0.1
+    fall:
+      min_pelvis_height: 0.3
+      foot_bodies:
+      - left_ankle_roll_link
+      - right_ankle_roll_link
+      check_every: 5
+  collision:
+    margin: 0.01
+    sample_spacing: 0.006
+    coverage_tol: 0.0045
+    grid_resolution: 0.01
+    cache_dir: assets/cache/spheres
+    floor_contact_bodies:
+    - .*_ankle_roll_link
+    self_collision: true
+    self_exclude: []
+    path_step: 0.05
   ik:
     iterations: 60
     position_tolerance: 0.01
     orientation_tolerance_deg: 8.0
     orientation_weight: 0.3
-    trunk_weight: 0.05
+    trunk_weight: 0.0001
     com_margin: 0.02
+    pelvis_level_weight: 0.001
+    com_centre_weight: 0.0001
     regularization: 0.0001
     joint_sets:
     - name: arm
@@ -335,11 +514,39 @@ control:
       floating_base: true
     displacement:
     - joints: .*_(hip|knee|ankle)_.*
-      weight: 0.01
+      weight: 0.0001
     - joints: waist_.*
-      weight: 0.005
+      weight: 5.0e-05
     - joints: .*
-      weight: 0.001
+      weight: 1.0e-05
+  facade:
+    walk_to:
+      gain_xy: 1.0
+      gain_yaw: 1.5
+      max_speed:
+      - 0.3
+      - 0.15
+      - 0.5
+      min_speed: 0.05
+      position_tolerance: 0.05
+      yaw_tolerance_deg: 5.0
+      settle_s: 0.5
+      pelvis_height: 0.75
+    reach:
+      joint_speed: 0.8
+      height_speed: 0.12
+      min_duration_s: 0.5
+      settle_s: 0.6
+      tolerance: 0.02
+      refine_rounds: 3
+      refine_settle_s: 0.4
+    contact_bodies:
+    - left_wrist_yaw_link
+    - right_wrist_yaw_link
+    - left_wrist_pitch_link
+    - right_wrist_pitch_link
+    - left_wrist_roll_link
+    - right_wrist_roll_link
 scene_check:
   episodes: 3
   duration_s: 3.0
@@ -351,6 +558,84 @@ render_dataset:
   image_height: 128
   image_width: 128
   use_videos: true
+source_demo:
+  kind: scripted
+  path: null
+  episode_index: 0
+  object: null
+  seed: null
+annotate_skills:
+  contact_dist: 0.01
+  contact_dist_kinematic: 0.03
+  rest_speed: 0.03
+  min_rest: 5
+  min_gap: 3
+  object_speed: 0.02
+  overrides: {}
+train_dit:
+  group: multitask
+  sources:
+  - task: box_lift
+    stage: scene_check
+  - task: push_button
+    stage: scene_check
+  data:
+    hand_contact_m: 0.05
+    foot_contact_m: 0.02
+    holdout_every: 3
+  keyactions:
+    enabled: true
+    threshold: 0.02
+    max_gap_s: 0.5
+    contact_mode: hold
+    weights:
+      hands: 2.0
+      feet: 2.0
+      root: 1.0
+      object: 1.0
+      joints: 0.5
+      rotations: 0.3
+      contacts: 0.5
+  window:
+    keys: 16
+    overlap: 2
+    waypoint_every: 4
+  text:
+    encoder: minilm
+    dim: 384
+  bps:
+    points: 1024
+    radius: 0.6
+    seed: 0
+  model:
+    hidden: 128
+    layers: 4
+    heads: 4
+    mlp_ratio: 2.0
+    dropout: 0.0
+    bps_hidden: 128
+  diffusion:
+    steps: 100
+    schedule: cosine
+  sampling:
+    sampler: ddim
+    ddim_steps: 20
+    output_hz: 250
+  train:
+    steps: 3000
+    batch_size: 32
+    lr: 0.0005
+    weight_decay: 0.0
+    grad_clip: 1.0
+    log_every: 50
+    checkpoint_every: 500
+    resume: true
+  eval:
+    ankle_height_m: 0.08
+    toe_height_m: 0.04
+    penetration_m: 0.005
+    sample_seed: 0
+    write_samples: 2
 profile_name: default
 seed: 0
 artifacts_root: artifacts

@@ -7,6 +7,9 @@ defaults:
   - control: default
   - scene_check: default
   - render_dataset: default
+  - source_demo: default
+  - annotate_skills: default
+  - train_dit: default
   - profile: default  # last, so a profile overrides any stage's settings
   - _self_
   - override hydra/job_logging: stdout

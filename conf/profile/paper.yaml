@@ -8,3 +8,10 @@ render_dataset:
   cameras: [ego, third_person]
   image_height: 256
   image_width: 256
+train_dit:
+  window: {keys: 32, overlap: 4, waypoint_every: 4}
+  model: {hidden: 512, layers: 8, heads: 8, mlp_ratio: 4.0, dropout: 0.1, bps_hidden: 512}
+  diffusion: {steps: 1000}
+  sampling: {ddim_steps: 50}
+  train: {steps: 200000, batch_size: 256, lr: 0.0001, log_every: 500, checkpoint_every: 5000}
+  eval: {write_samples: 10}

@@ -7,3 +7,11 @@ scene_check:
 render_dataset:
   image_height: 64
   image_width: 64
+train_dit:
+  text: {encoder: hashing, dim: 64}
+  window: {keys: 8, overlap: 2, waypoint_every: 3}
+  model: {hidden: 32, layers: 1, heads: 2, bps_hidden: 32}
+  diffusion: {steps: 20}
+  sampling: {ddim_steps: 5}
+  train: {steps: 40, batch_size: 8, log_every: 10, checkpoint_every: 20}
+  eval: {write_samples: 1}

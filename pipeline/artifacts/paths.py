@@ -46,6 +46,61 @@ class RenderDatasetPaths:
 
 
 @dataclass(frozen=True)
+class TrainDitPaths:
+    """The cross-task DiT lives under ``artifacts/<train_dit.group>/train_dit``."""
+
+    root: Path
+
+    @property
+    def checkpoint(self) -> Path:
+        return self.root / "checkpoint.pt"
+
+    @property
+    def live(self) -> Path:
+        return self.root / "dvclive"
+
+    @property
+    def metrics(self) -> Path:
+        return self.root / "metrics.json"
+
+    def task_metrics(self, task: str) -> Path:
+        return self.root / "eval" / task / "metrics.json"
+
+    def samples(self, task: str) -> Path:
+        return self.root / "eval" / task / "samples"
+
+    def sample(self, task: str, index: int) -> Path:
+        return self.samples(task) / f"episode_{index:06d}.mcap"
+
+
+@dataclass(frozen=True)
+class SourcePaths:
+    root: Path
+
+    @property
+    def episode(self) -> Path:
+        return self.root / "episode.mcap"
+
+    @property
+    def metrics(self) -> Path:
+        return self.root / "metrics.json"
+
+
+@dataclass(frozen=True)
+class AnnotatePaths:
+    root: Path
+
+    @property
+    def skills(self) -> Path:
+        return self.root / "skills.json"
+
+    @property
+    def episode(self) -> Path:
+        """The source episode with a ``/skills`` channel."""
+        return self.root / "episode.mcap"
+
+
+@dataclass(frozen=True)
 class ArtifactPaths:
     """Paths of one task's artifacts under ``root`` (``artifacts/`` or a sweep folder)."""
 
@@ -67,6 +122,18 @@ class ArtifactPaths:
     @property
     def render_dataset(self) -> RenderDatasetPaths:
         return RenderDatasetPaths(self.task_root / "render_dataset")
+
+    @property
+    def train_dit(self) -> TrainDitPaths:
+        return TrainDitPaths(self.task_root / "train_dit")
+
+    @property
+    def source(self) -> SourcePaths:
+        return SourcePaths(self.task_root / "source")
+
+    @property
+    def annotate_skills(self) -> AnnotatePaths:
+        return AnnotatePaths(self.task_root / "annotate_skills")
 
     def dataset_repo_id(self, stage: str) -> str:
         """LeRobot repo id of a dataset the project writes (local only, never pushed)."""

@@ -10,7 +10,13 @@ from dataclasses import dataclass, field
 
 from omegaconf import MISSING
 
-from pipeline.config.stages import RenderDatasetConfig, SceneCheckConfig
+from pipeline.config.stages import (
+    AnnotateSkillsConfig,
+    RenderDatasetConfig,
+    SceneCheckConfig,
+    SourceDemoConfig,
+    TrainDitConfig,
+)
 from pipeline.control.config import ControlConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
@@ -30,3 +36,6 @@ class RootConfig:
     control: ControlConfig = field(default_factory=ControlConfig)
     scene_check: SceneCheckConfig = field(default_factory=SceneCheckConfig)
     render_dataset: RenderDatasetConfig = field(default_factory=RenderDatasetConfig)
+    source_demo: SourceDemoConfig = field(default_factory=SourceDemoConfig)
+    annotate_skills: AnnotateSkillsConfig = field(default_factory=AnnotateSkillsConfig)
+    train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)

@@ -6,6 +6,18 @@ from dataclasses import dataclass
 
 from omegaconf import MISSING
 
+from pipeline.hoi.config import (
+    BpsConfig,
+    EpisodeSource,
+    HoiDataConfig,
+    HoiEvalConfig,
+    TextConfig,
+    TrainConfig,
+)
+from pipeline.hoi.dit.configuration_dit import DiffusionConfig, DitConfig, SamplingConfig
+from pipeline.hoi.keyactions import KeyActionConfig
+from pipeline.hoi.windows import WindowConfig
+
 
 @dataclass
 class SceneCheckConfig:
@@ -27,3 +39,45 @@ class RenderDatasetConfig:
     image_height: int = MISSING
     image_width: int = MISSING
     use_videos: bool = MISSING
+
+
+@dataclass
+class TrainDitConfig:
+    """``train_dit``: the SimGenHOI key-action DiT, trained across the configured tasks."""
+
+    group: str = MISSING  # artifacts/<group>/train_dit holds the one cross-task model
+    sources: list[EpisodeSource] = MISSING
+    data: HoiDataConfig = MISSING
+    keyactions: KeyActionConfig = MISSING
+    window: WindowConfig = MISSING
+    text: TextConfig = MISSING
+    bps: BpsConfig = MISSING
+    model: DitConfig = MISSING
+    diffusion: DiffusionConfig = MISSING
+    sampling: SamplingConfig = MISSING
+    train: TrainConfig = MISSING
+    eval: HoiEvalConfig = MISSING
+
+
+@dataclass
+class SourceDemoConfig:
+    """``source_demo``: the task's one source demonstration, from the configured source."""
+
+    kind: str = MISSING  # scripted | npz | lerobot
+    path: str | None = None  # npz file or LeRobot dataset folder (npz / lerobot)
+    episode_index: int = 0  # lerobot
+    object: str | None = None  # task object an npz object track belongs to
+    seed: int | None = None  # layout seed for scripted demos; None: the nominal layout
+
+
+@dataclass
+class AnnotateSkillsConfig:
+    """``annotate_skills``: automatic skill segmentation of the source demo."""
+
+    contact_dist: float = MISSING  # m, hand-object distance that counts as contact (simulated)
+    contact_dist_kinematic: float = MISSING  # m, the same for kinematic imports (no sim contacts)
+    rest_speed: float = MISSING  # m/s, end-effector speed below which it is at rest
+    min_rest: int = MISSING  # frames
+    min_gap: int = MISSING  # frames, shorter contact gaps do not end a contact
+    object_speed: float = MISSING  # m/s, object motion onset/offset threshold
+    overrides: dict = MISSING  # {skill: {approach_start|contact_onset|release: {frame|shift: N}}}

@@ -67,12 +67,12 @@ class StateRecorder:
 def qpos_names(m) -> list[str]:
     names = [f"qpos{i}" for i in range(m.nq)]
     suffix = {
-        mujoco.mjtJoint.mjJNT_FREE: ["x", "y", "z", "qw", "qx", "qy", "qz"],
-        mujoco.mjtJoint.mjJNT_BALL: ["qw", "qx", "qy", "qz"],
+        int(mujoco.mjtJoint.mjJNT_FREE): ["x", "y", "z", "qw", "qx", "qy", "qz"],
+        int(mujoco.mjtJoint.mjJNT_BALL): ["qw", "qx", "qy", "qz"],
     }
     for j in range(m.njnt):
         adr, name = m.jnt_qposadr[j], m.joint(j).name
-        parts = suffix.get(m.jnt_type[j], [""])
+        parts = suffix.get(int(m.jnt_type[j]), [""])
         for k, s in enumerate(parts):
             names[adr + k] = f"{name}:{s}" if s else name
     return names

@@ -59,7 +59,7 @@ class Scene:
     task: TaskConfig
     robot_cfg: RobotConfig
     sim_cfg: SimConfig
-    home_qpos: np.ndarray  # full qpos with robot home pose and entities at nominal poses
+    home_qpos: np.ndarray  # full qpos: robot home pose (+ task start joints), entities nominal
 
 
 def build_scene(robot: RobotConfig, task: TaskConfig, sim: SimConfig) -> Scene:
@@ -91,6 +91,7 @@ def build_scene(robot: RobotConfig, task: TaskConfig, sim: SimConfig) -> Scene:
     robot_index = _index_robot(model, robot, joint_names)
     entities = _index_entities(model, task)
     home = _home_qpos(model, robot, robot_index)
+    _apply_start_joints(home, task, robot_index, where)
     return Scene(model, xml, digest, robot_index, entities, task, robot, sim, home)
 
 
@@ -180,6 +181,14 @@ def _home_qpos(model, robot: RobotConfig, index: RobotIndex) -> np.ndarray:
     index.stand_base_z = float(robot.base_height - lowest + 5e-4)
     qpos[a + 2] = index.stand_base_z
     return qpos
+
+
+def _apply_start_joints(qpos: np.ndarray, task: TaskConfig, index: RobotIndex, where: str) -> None:
+    """The task's start angles (``robot.joints``) replace the robot's home angles."""
+    for name, value in task.robot.joints.items():
+        if name not in index.joint_names:
+            raise ConfigError(f"{where}: robot.joints: unknown robot joint '{name}'")
+        qpos[index.qpos_adr[index.joint_names.index(name)]] = value
 
 
 def _geom_lowest_z(model, data, g: int) -> float:

@@ -132,6 +132,7 @@ def _add_geoms(spec, body, owner: str, geoms, entity: EntitySpec, mass, where: s
             contype=1 if g.collide else 0,
             conaffinity=1 if g.collide else 0,
             group=0 if g.collide else 1,
+            priority=g.priority,
         )
         if g.type == "mesh":
             if g.mesh is None:

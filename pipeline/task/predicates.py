@@ -2,7 +2,8 @@
 
 A predicate is a mapping with exactly one key: a combinator (``all``, ``any``, ``not``) or a
 term from ``TERMS``. Names refer to task entities (``box``), child bodies (``button``), their
-sites (``table/top``), task joints, or ``robot`` / ``floor``. Example::
+sites (``table/top``), task joints, or ``robot`` / ``floor``; ``contact`` also takes single
+geoms (``shelf/board_1``). Example::
 
     all:
       - not: {contact: {a: box, b: table}}
@@ -51,7 +52,8 @@ class Upright:
 
 @dataclass
 class Contact:
-    """Any contact between geoms of ``a`` and ``b`` (entities with their child bodies)."""
+    """Any contact between geoms of ``a`` and ``b``: each an entity or child body (all geoms
+    of its subtree), one geom (``entity/geom``), ``robot`` or ``floor``."""
 
     a: str
     b: str
@@ -168,23 +170,28 @@ def walk(node: Node):
         yield from walk(child)
 
 
+def _name_kind(term, field_name: str) -> str:
+    """What a string parameter names: a joint, a body, a site or body, or a contact party."""
+    if field_name == "name":
+        return "joint"
+    if isinstance(term, Contact):
+        return "contact"
+    if field_name in ("above", "a", "b"):
+        return "site_or_body"
+    return "body"
+
+
 def referenced_names(node: Node) -> dict[str, set[str]]:
-    """Names a predicate refers to, by kind: bodies, sites and joints."""
-    out: dict[str, set[str]] = {"body": set(), "site_or_body": set(), "joint": set()}
+    """Names a predicate refers to, by kind: bodies, sites or bodies, contact parties, joints."""
+    out: dict[str, set[str]] = {"body": set(), "site_or_body": set(), "contact": set(), "joint": set()}
     for n in walk(node):
         t = n.term
         if t is None:
             continue
         for f in dataclasses.fields(t):
             v = getattr(t, f.name)
-            if v is None or not isinstance(v, str):
-                continue
-            if f.name == "name":
-                out["joint"].add(v)
-            elif f.name in ("above", "a", "b"):
-                out["site_or_body"].add(v)
-            else:
-                out["body"].add(v)
+            if isinstance(v, str):
+                out[_name_kind(t, f.name)].add(v)
     return out
 
 
@@ -193,8 +200,10 @@ def task_names(task: TaskConfig) -> dict[str, set[str]]:
     bodies = {e.name for e in ents} | {b.name for e in ents for b in e.bodies}
     sites = {f"{e.name}/{s.name}" for e in ents for s in e.sites}
     sites |= {f"{b.name}/{s.name}" for e in ents for b in e.bodies for s in b.sites}
+    geoms = {f"{e.name}/{g.name}" for e in ents for g in e.geoms}
+    geoms |= {f"{b.name}/{g.name}" for e in ents for b in e.bodies for g in b.geoms}
     joints = {b.joint.name for e in ents for b in e.bodies if b.joint is not None}
-    return {"body": bodies, "site": sites, "joint": joints}
+    return {"body": bodies, "site": sites, "geom": geoms, "joint": joints}
 
 
 def check_task(task: TaskConfig, where: str) -> Node:
@@ -210,6 +219,9 @@ def check_task(task: TaskConfig, where: str) -> Node:
     for name in refs["site_or_body"]:
         if name not in names["body"] | names["site"] | special:
             raise ConfigError(f"{where}: success.predicate: unknown body or site '{name}'")
+    for name in refs["contact"]:
+        if name not in names["body"] | names["geom"] | special:
+            raise ConfigError(f"{where}: success.predicate: unknown entity, body or geom '{name}'")
     skills = {s.name for s in task.skills}
     for i, skill in enumerate(task.skills):
         if skill.object not in names["body"]:
@@ -217,6 +229,14 @@ def check_task(task: TaskConfig, where: str) -> Node:
         for dep in [*skill.after, *skill.concurrent_with]:
             if dep not in skills:
                 raise ConfigError(f"{where}: skills[{i}] ({skill.name}): unknown skill '{dep}'")
+    objects = {o.name for o in task.objects}
+    for i, ex in enumerate(task.examples):
+        for name in ex.objects:
+            if name not in objects:
+                raise ConfigError(f"{where}: examples[{i}] ({ex.name}): unknown object '{name}'")
+        for name in ex.joints:
+            if name not in names["joint"]:
+                raise ConfigError(f"{where}: examples[{i}] ({ex.name}): unknown task joint '{name}'")
     return node
 
 

@@ -12,6 +12,8 @@ from typing import Any
 
 from omegaconf import MISSING
 
+from pipeline.task.demo import DemoSpec
+
 
 def _zeros(n: int):
     return field(default_factory=lambda: [0.0] * n)
@@ -38,6 +40,9 @@ class GeomSpec:
     mesh: str | None = None  # mesh file relative to tasks/ (STL or OBJ)
     collide: bool = True
     friction: list[float] | None = None  # overrides the entity's friction
+    # Contact priority: in a contact the higher-priority geom's friction is used (MuJoCo mixes
+    # equal priorities by taking the maximum), e.g. low-friction wheels on a high-friction floor.
+    priority: int = 0
 
 
 @dataclass
@@ -101,6 +106,7 @@ class RobotStart:
     yaw_deg: float = 0.0
     randomize: Randomization = field(default_factory=Randomization)
     joint_noise: float = 0.0  # rad, uniform +- on every hinge at reset
+    joints: dict[str, float] = field(default_factory=dict)  # start angles replacing robot.home
 
 
 @dataclass
@@ -119,6 +125,39 @@ class SuccessSpec:
 
 
 @dataclass
+class ExamplePose:
+    """An object's pose and velocity in a constructed example state."""
+
+    pos: list[float] = MISSING  # world xyz; with relative_to an offset in world axes
+    yaw_deg: float = 0.0
+    euler_deg: list[float] | None = None  # intrinsic xyz (roll, pitch, yaw); replaces yaw_deg
+    relative_to: str | None = None  # a model site (``right_palm``, ``cart/top``), see examples
+    lin_vel: list[float] = _zeros(3)  # world frame, m/s
+    ang_vel: list[float] = _zeros(3)  # body frame, rad/s
+
+
+@dataclass
+class ExampleRobot:
+    pos: list[float] | None = None  # base x, y; None: the task's nominal start
+    yaw_deg: float | None = None
+    joints: dict[str, float] = field(default_factory=dict)  # robot hinge angles (rad)
+
+
+@dataclass
+class TaskExample:
+    """A constructed state on which the success predicate must evaluate to ``success``.
+
+    Starts from the nominal reset (``reset(None)``); only what is listed changes.
+    """
+
+    name: str = MISSING
+    success: bool = MISSING
+    objects: dict[str, ExamplePose] = field(default_factory=dict)
+    joints: dict[str, float] = field(default_factory=dict)  # task joints (button, door)
+    robot: ExampleRobot = field(default_factory=ExampleRobot)
+
+
+@dataclass
 class TaskConfig:
     name: str = MISSING
     description: str = MISSING
@@ -129,3 +168,5 @@ class TaskConfig:
     objects: list[EntitySpec] = field(default_factory=list)
     skills: list[SkillSpec] = field(default_factory=list)
     success: SuccessSpec = field(default_factory=SuccessSpec)
+    demo: DemoSpec = field(default_factory=DemoSpec)  # scripted source demonstration
+    examples: list[TaskExample] = field(default_factory=list)

@@ -39,15 +39,17 @@ class _Names:
         return lambda d: d.xpos[bid]
 
     def geoms(self, name: str) -> np.ndarray:
-        """Geoms of an entity with its child bodies, of the whole robot, or the floor."""
+        """Geoms of an entity with its child bodies, of the whole robot, the floor, or one
+        geom (``entity/geom``)."""
         m = self.m
         if name == "robot":
             bodies = self.robot_bodies
         elif name == "floor":
             return np.array([mujoco.mj_name2id(m, KIND.mjOBJ_GEOM, "floor")])
-        else:
-            root = self.body(name)
+        elif (root := self.body(name)) >= 0:
             bodies = {b for b in range(m.nbody) if _under(m, b, root)}
+        else:
+            return np.array([mujoco.mj_name2id(m, KIND.mjOBJ_GEOM, name)])
         return np.array([g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies], dtype=int)
 
 

@@ -2,10 +2,10 @@
 # Every robot link and task body is a union of spheres fitted to its collision geoms and
 # inflated by `margin`, so the model never misses a contact MuJoCo would report.
 margin: 0.01
-# Surfaces are subdivided to this edge length; every surface point then lies within
-# spacing / sqrt(3) of a sample, so coverage_tol must be at least that (5.8 mm here).
-sample_spacing: 0.01
-coverage_tol: 0.006
+# Surfaces are sampled on a lattice this fine; every surface point then lies within
+# spacing / sqrt(2) of a sample on box faces (4.2 mm here), which coverage_tol must exceed.
+sample_spacing: 0.006
+coverage_tol: 0.0045
 grid_resolution: 0.01
 cache_dir: assets/cache/spheres
 # The soles stand on the floor.

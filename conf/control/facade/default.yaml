@@ -7,6 +7,7 @@ walk_to:
   position_tolerance: 0.05
   yaw_tolerance_deg: 5.0
   settle_s: 0.5
+  pelvis_height: 0.75
 reach:
   joint_speed: 0.8
   height_speed: 0.12

@@ -14,11 +14,13 @@ gait:
   planned_steps: 8
   stop_steps: 2
   replan_period_s: 0.1
-  max_step_forward: 0.22
+  max_step_forward: 0.26
   max_step_backward: 0.12
   max_step_lateral: 0.10
   max_step_yaw: 0.35
   command_deadband: [0.01, 0.01, 0.02]
+  max_accel: [0.5, 0.3, 1.0]
+  step_tolerance: 0.01
 solver:
   feet: {kp: 300.0, weight: 10.0}
   contact: {length: 0.17, width: 0.07, mu: 0.8, weight_moments: 1.0e-3}
@@ -36,8 +38,13 @@ stand:
 push_recovery:
   enabled: true
   gain: 1.0
-  deadband: 0.02
+  deadband: 0.04
   max_offset: [0.12, 0.10]
+  min_feet_width: 0.16
+  min_time_left: 0.05
+  dcm_feedback: true
+  dcm_gain: 4.0
+  cop_margin: 0.01
 fall:
   min_pelvis_height: 0.3
   foot_bodies: [left_ankle_roll_link, right_ankle_roll_link]

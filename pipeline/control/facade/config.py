@@ -16,6 +16,7 @@ class WalkToConfig:
     position_tolerance: float = MISSING  # m
     yaw_tolerance_deg: float = MISSING
     settle_s: float = MISSING  # standing time after arrival before "done"
+    pelvis_height: float = MISSING  # m, commanded while walking
 
 
 @dataclass

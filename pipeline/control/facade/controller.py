@@ -148,6 +148,7 @@ class WholeBodyController:
         """Walk until the pelvis is at (x, y) with heading ``yaw`` (world), then settle."""
         w = self.cfg.walk_to
         vmax = np.asarray(w.max_speed, float)
+        self.action.command[3] = w.pelvis_height  # knees bent: the gait needs the travel
 
         def arrived() -> bool:
             pos, heading = self.base_pose
@@ -185,16 +186,17 @@ class WholeBodyController:
             )
         return result
 
-    def reach(self, targets: list[PalmTarget], reject=None) -> MotionResult:
+    def reach(self, targets: list[PalmTarget], reject=None, tolerance: float | None = None) -> MotionResult:
         """Move the palms to world targets: whole-body IK from the measured state, then the
         upper-body targets and pelvis height it implies, interpolated and held in physics.
 
         The result is closed on the measured palm positions: while a palm misses its target
         (tracking error under load, legs placed differently by the lower-body controller),
         the IK target is shifted by the remaining error and the motion is refined, up to
-        ``reach.refine_rounds`` times.
+        ``reach.refine_rounds`` times. ``tolerance`` overrides ``reach.tolerance`` (m).
         """
         r, rc = self.scene.robot, self.cfg.reach
+        tol = rc.tolerance if tolerance is None else tolerance
         palms = self.env.data.site_xpos
         aims = [PalmTarget(t.site, np.asarray(t.pos, float).copy(), t.rot) for t in targets]
         total, sets, errors = 0.0, [], {}
@@ -212,7 +214,7 @@ class WholeBodyController:
                 return result
             errors = {t.site: float(np.linalg.norm(palms[r.palm_site_ids[_side(t.site)]] - t.pos))
                       for t in targets}  # fmt: skip
-            if max(errors.values()) <= rc.tolerance:
+            if max(errors.values()) <= tol:
                 break
             for aim, t in zip(aims, targets, strict=True):
                 aim.pos = aim.pos + (t.pos - palms[r.palm_site_ids[_side(t.site)]])
@@ -220,7 +222,7 @@ class WholeBodyController:
                               details={"joint_set": sets[0] if sets else None, "rounds": len(sets),
                                        "palm_errors": errors})  # fmt: skip
         worst = max(errors.values()) if errors else math.inf
-        if worst > rc.tolerance:
+        if worst > tol:
             result.status = TIMEOUT
             result.reason = f"palm {worst:.3f} m from its target after {total:.2f} s ({len(sets)} rounds)"
         return result

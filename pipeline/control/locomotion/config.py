@@ -28,6 +28,8 @@ class GaitConfig:
     max_step_lateral: float = MISSING
     max_step_yaw: float = MISSING  # rad per step
     command_deadband: list[float] = MISSING  # [vx, vy, yaw_rate] below which the robot stands
+    max_accel: list[float] = MISSING  # [m/s^2, m/s^2, rad/s^2] slew limit of the velocity command
+    step_tolerance: float = MISSING  # m (rad): smaller step changes do not trigger a replan
 
 
 @dataclass
@@ -71,9 +73,14 @@ class PushRecoveryConfig:
     """Footstep adaptation from the measured-vs-planned DCM error (capture-point feedback)."""
 
     enabled: bool = MISSING
-    gain: float = MISSING  # next footstep offset per metre of DCM error
+    gain: float = MISSING  # next footstep offset per metre of DCM error predicted at touchdown
     deadband: float = MISSING  # m, errors below this do not move the footstep
     max_offset: list[float] = MISSING  # m, [forward, lateral] bound on the offset
+    min_feet_width: float = MISSING  # m, the landing foot never comes laterally closer
+    min_time_left: float = MISSING  # s, no footstep change this close to touchdown
+    dcm_feedback: bool = MISSING  # CoM task driven by the DCM error (CoP within the feet)
+    dcm_gain: float = MISSING  # 1/s, decay rate of the DCM error
+    cop_margin: float = MISSING  # m, the commanded CoP stays this far inside the feet
 
 
 @dataclass

@@ -1,0 +1,9 @@
+# Automatic skill segmentation of the source demo (pipeline/skills).
+contact_dist: 0.01
+contact_dist_kinematic: 0.03
+rest_speed: 0.03
+min_rest: 5
+min_gap: 3
+object_speed: 0.02
+# Manual boundaries, e.g. {lift_box: {release: {shift: 3}, approach_start: {frame: 40}}}
+overrides: {}

@@ -1,0 +1,216 @@
+"""Batched collision checks of robot configurations against a scene's sphere model.
+
+A check takes full ``qpos`` vectors (batched), runs the robot's forward kinematics in numpy,
+places the robot spheres, and tests them against
+
+- the world bodies (fixtures, objects): one distance-grid lookup per sphere and body,
+- plane geoms (the floor): analytic half-spaces,
+- the robot itself: sphere pairs of the body pairs MuJoCo would test, after a bounding-sphere
+  test per body pair.
+
+Contacts the task wants are masked (``allow_contact``) or made tolerable by shrinking the
+touching link's spheres (``shrink``), as HumanoidMimicGen does for a palm on a box.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+
+import mujoco
+import numpy as np
+
+from pipeline.control.collision.cache import ArrayCache, digest
+from pipeline.control.collision.config import CollisionConfig
+from pipeline.control.collision.grid import DistanceGrid
+from pipeline.control.collision.kinematics import BatchKinematics
+from pipeline.control.collision.model import build_sphere_model
+from pipeline.control.collision.pairs import body_pair_filtered, geoms_compatible, self_pairs
+from pipeline.control.collision.path import PathResult, first_collision, interpolate, quaternion_slices
+from pipeline.control.collision.result import CollisionResult
+from pipeline.control.collision.selfcheck import SelfPairs
+
+CHUNK = 4096  # configurations per block (bounds the (B, spheres, 3) temporaries)
+
+
+class CollisionChecker:
+    """Sphere-model collision checks of one robot in one scene.
+
+    Args:
+        model: the compiled scene.
+        robot_bodies: body ids of the robot (its whole kinematic subtree).
+        cfg: ``conf/control/collision``.
+        entities: optional name -> body ids (a task entity and its sub-bodies), so that
+            ``allow_contact``/``shrink`` accept entity names.
+        data: world state (fixture and object poses); ``None``: the model's own poses.
+    """
+
+    def __init__(self, model, robot_bodies, cfg: CollisionConfig, entities=None, data=None, cache=None):
+        self.model, self.cfg = model, cfg
+        self.cache = cache or ArrayCache(cfg.cache_dir)
+        self.spheres = build_sphere_model(model, robot_bodies, cfg, self.cache)
+        rs = self.spheres.robot
+        self.fk = BatchKinematics(model, robot_bodies)
+        self.sphere_slot = np.array([self.fk.slot[int(b)] for b in rs.body], dtype=np.intp)
+        self._by_slot = []
+        for k in np.unique(self.sphere_slot):
+            idx = np.flatnonzero(self.sphere_slot == k)
+            assert idx[-1] - idx[0] + 1 == len(idx), "spheres of a body must be contiguous"
+            self._by_slot.append((k, slice(int(idx[0]), int(idx[-1]) + 1)))
+        self._names = [model.geom(g).name for g in range(model.ngeom)] + [
+            model.body(b).name for b in range(model.nbody)
+        ]
+        self.entities = {k: [int(b) for b in v] for k, v in (entities or {}).items()}
+        self._build_world()
+        extra = {frozenset(self._body_id(n) for n in pair) for pair in cfg.self_exclude}
+        pairs = self_pairs(model, sorted(set(rs.body.tolist())), extra) if cfg.self_collision else []
+        self.self_pairs = SelfPairs(model, rs, pairs)
+        self._quats = quaternion_slices(model)
+        self.reset_contacts()
+        self.set_world(data)
+
+    # ---- world -------------------------------------------------------------------------
+    def _build_world(self) -> None:
+        ws, h = self.spheres.world, self.cfg.grid_resolution
+        self.pad = float(self.spheres.robot.radii.max(initial=0.0)) + 2.0 * h
+        self.world_bodies = sorted(set(ws.body.tolist()))
+        self.grids = []
+        for b in self.world_bodies:
+            sel = ws.subset(ws.body == b)
+            key = digest(sel.centres.tobytes(), sel.radii.tobytes(), sel.geom.tobytes(), f"{h}/{self.pad}")
+
+            def build(sel=sel):
+                return DistanceGrid.build(sel.centres, sel.radii, sel.geom, h, self.pad).arrays()
+
+            self.grids.append(DistanceGrid.from_arrays(self.cache.get("grid", key, build)))
+        # Targets: world bodies, then planes.
+        self.target_names = [self.model.body(b).name for b in self.world_bodies] + [
+            self.model.geom(g).name for g in self.spheres.planes
+        ]
+
+    def set_world(self, data: mujoco.MjData | None = None) -> None:
+        """Take fixture and object poses from ``data`` (kinematics must be current)."""
+        if data is None:
+            data = mujoco.MjData(self.model)
+            mujoco.mj_kinematics(self.model, data)
+        self.world_pose = [
+            (data.xpos[b].copy(), data.xmat[b].reshape(3, 3).copy()) for b in self.world_bodies
+        ]
+        self.plane_pose = [
+            (data.geom_xpos[g].copy(), data.geom_xmat[g].reshape(3, 3)[:, 2].copy())
+            for g in self.spheres.planes
+        ]
+
+    # ---- allowed contacts and shrinking --------------------------------------------------
+    def reset_contacts(self) -> None:
+        """Back to the configured state: only the floor contacts of ``floor_contact_bodies``."""
+        rs, m = self.spheres.robot, self.model
+        n_targets = len(self.world_bodies) + len(self.spheres.planes)
+        self.allowed = np.zeros((len(rs), n_targets), dtype=bool)
+        self.shrinkage = np.zeros((len(rs), n_targets))
+        for t, b in enumerate(self.world_bodies):  # what MuJoCo itself never tests
+            ws_geoms = np.unique(self.spheres.world.geom[self.spheres.world.body == b])
+            for s_body in np.unique(rs.body):
+                rows = rs.body == s_body
+                r_geoms = np.unique(rs.geom[rows])
+                gi, gj = np.meshgrid(r_geoms, ws_geoms, indexing="ij")
+                if body_pair_filtered(m, s_body, b) or not geoms_compatible(m, gi.ravel(), gj.ravel()).any():
+                    self.allowed[rows, t] = True
+        floor = [re.compile(p) for p in self.cfg.floor_contact_bodies]
+        feet = np.array([any(p.fullmatch(m.body(b).name) for p in floor) for b in rs.body], dtype=bool)
+        self.allowed[np.ix_(feet, np.arange(len(self.world_bodies), n_targets))] = True
+
+    def allow_contact(self, robot_body: str, other: str) -> None:
+        """Never report contacts between ``robot_body`` and ``other`` (an entity, body or plane)."""
+        self.allowed[np.ix_(self._rows(robot_body), self._targets(other))] = True
+
+    def shrink(self, bodies: str | Iterable[str], amount: float, against: str | None = None) -> None:
+        """Shrink the spheres of robot ``bodies`` by ``amount`` m when tested against ``against``
+        (an entity, body or plane; ``None``: the whole world): a link meant to touch an object
+        may then touch it, while going deep into it is still reported."""
+        targets = self._targets(against) if against is not None else np.arange(self.allowed.shape[1])
+        for body in [bodies] if isinstance(bodies, str) else bodies:
+            self.shrinkage[np.ix_(self._rows(body), targets)] = amount
+
+    def _body_id(self, name: str) -> int:
+        b = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        if b < 0:
+            raise KeyError(f"collision: no body '{name}'")
+        return b
+
+    def _rows(self, robot_body: str) -> np.ndarray:
+        rows = np.flatnonzero(self.spheres.robot.body == self._body_id(robot_body))
+        if not len(rows):
+            raise KeyError(f"collision: robot body '{robot_body}' has no collision spheres")
+        return rows
+
+    def _targets(self, name: str) -> np.ndarray:
+        if name in self.target_names and name not in self.entities:
+            return np.array([self.target_names.index(name)])
+        bodies = self.entities.get(name) or [self._body_id(name)]
+        out = [t for t, b in enumerate(self.world_bodies) if b in bodies]
+        if not out:
+            raise KeyError(f"collision: '{name}' is not a world body, entity or plane with collision geoms")
+        return np.array(out)
+
+    # ---- checks ----------------------------------------------------------------------------
+    def check(self, qpos: np.ndarray) -> CollisionResult:
+        """Check full ``qpos`` vectors, (B, nq) or (nq,)."""
+        qpos = np.atleast_2d(np.asarray(qpos, float))
+        parts = [self._check_block(qpos[s : s + CHUNK]) for s in range(0, len(qpos), CHUNK)]
+        dist, body, other = (np.concatenate(x) for x in zip(*parts, strict=True))
+        return CollisionResult(dist < 0.0, dist, body, other, self._names, self.model.ngeom)
+
+    def check_path(self, path: np.ndarray, step: float | None = None) -> PathResult:
+        """Check a path of full ``qpos`` waypoints (T, nq), interpolated so that no joint moves
+        more than ``step`` (rad or m; default ``path_step``) between samples."""
+        samples, params = interpolate(path, step or self.cfg.path_step, self._quats)
+        result = self.check(samples)
+        first, param = first_collision(result, params)
+        return PathResult(first, param, result, params)
+
+    def sphere_centres(self, qpos: np.ndarray) -> np.ndarray:
+        """World centres (B, S, 3) of the robot spheres (float32)."""
+        pos, rot = self.fk.forward(qpos)
+        pos, rot = pos.astype(np.float32), rot.astype(np.float32)
+        out = np.empty((len(qpos), len(self.spheres.robot), 3), dtype=np.float32)
+        local = self.spheres.robot.centres.astype(np.float32)
+        for k, sl in self._by_slot:  # a body's spheres are contiguous (MuJoCo orders geoms by body)
+            out[:, sl] = pos[:, k, None, :] + local[sl] @ rot[:, k].transpose(0, 2, 1)
+        return out
+
+    def _check_block(self, qpos: np.ndarray):
+        batch = len(qpos)
+        c = self.sphere_centres(qpos)
+        rs = self.spheres.robot
+        radius = np.maximum(rs.radii[:, None] - self.shrinkage, 0.0).astype(np.float32)  # (S, targets)
+        best = np.full(batch, np.inf, dtype=np.float32)
+        best_sphere = np.full(batch, -1)
+        best_other = np.full(batch, -1)
+        rows = np.arange(batch)
+
+        def take(d: np.ndarray, cols: np.ndarray, other: np.ndarray | int) -> None:  # d: (B, len(cols))
+            s = np.argmin(d, axis=1)
+            v = d[rows, s]
+            better = v < best
+            best[better], best_sphere[better] = v[better], cols[s[better]]
+            best_other[better] = other if np.isscalar(other) else other[rows, s][better]
+
+        nw = len(self.world_bodies)
+        for t, (grid, (p, mat)) in enumerate(zip(self.grids, self.world_pose, strict=True)):
+            cols = np.flatnonzero(~self.allowed[:, t])
+            if len(cols):
+                local = ((c[:, cols] - p.astype(np.float32)) @ mat.astype(np.float32)).reshape(-1, 3)
+                f, label = grid.query(local)
+                take(f.reshape(batch, -1) - radius[cols, t], cols, label.reshape(batch, -1))
+        for i, (p, normal) in enumerate(self.plane_pose):
+            cols = np.flatnonzero(~self.allowed[:, nw + i])
+            if len(cols):
+                d = (c[:, cols] - p.astype(np.float32)) @ normal.astype(np.float32) - radius[cols, nw + i]
+                take(d, cols, self.spheres.planes[i])
+        self_d, self_s, self_o = self.self_pairs.distances(c)
+        better = self_d < best
+        best[better], best_sphere[better] = self_d[better], self_s[better]
+        best_other[better] = self.model.ngeom + rs.body[self_o[better]]
+        body = np.where(best_sphere >= 0, rs.body[np.maximum(best_sphere, 0)], -1)
+        return np.minimum(best, self.pad), body, best_other

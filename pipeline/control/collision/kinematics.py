@@ -1,0 +1,84 @@
+"""Batched forward kinematics of a kinematic subtree (the robot) with numpy.
+
+One ``mj_kinematics`` call costs about as much as a whole batched sphere check per
+configuration, so the robot's body poses are computed here for a whole batch at once, with
+MuJoCo's conventions (hinge angles relative to ``qpos0``, joint anchors, free joints setting
+the body pose directly). Tests compare it with ``mj_kinematics``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+J = mujoco.mjtJoint
+
+
+def quat_to_mat(q: np.ndarray) -> np.ndarray:
+    """(..., 4) wxyz quaternions (normalised here) -> (..., 3, 3) rotation matrices."""
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+
+
+class BatchKinematics:
+    """World poses of ``bodies`` (ids, each one's parent either in ``bodies`` or fixed in the
+    world) for a batch of full ``qpos`` vectors."""
+
+    def __init__(self, model: mujoco.MjModel, bodies):
+        self.bodies = [int(b) for b in sorted(bodies)]  # MuJoCo numbers parents before children
+        self.slot = {b: i for i, b in enumerate(self.bodies)}
+        ref = mujoco.MjData(model)
+        mujoco.mj_kinematics(model, ref)
+        self._steps = []
+        for b in self.bodies:
+            parent = int(model.body_parentid[b])
+            if parent not in self.slot and model.body_weldid[parent] != 0:
+                raise ValueError(f"body '{model.body(b).name}': parent is neither in the set nor fixed")
+            fixed = (ref.xpos[parent].copy(), ref.xmat[parent].reshape(3, 3).copy())
+            local = (model.body_pos[b].copy(), quat_to_mat(model.body_quat[b].copy()))
+            joints = []
+            for j in range(model.body_jntadr[b], model.body_jntadr[b] + model.body_jntnum[b]):
+                t, adr = int(model.jnt_type[j]), int(model.jnt_qposadr[j])
+                axis = model.jnt_axis[j].copy()
+                k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+                joints.append((t, adr, axis, k, k @ k, model.jnt_pos[j].copy(), float(model.qpos0[adr])))
+            self._steps.append((self.slot.get(parent), fixed, local, joints))
+
+    def forward(self, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(B, nq) -> positions (B, nbodies, 3) and rotations (B, nbodies, 3, 3), in ``bodies`` order."""
+        batch = len(qpos)
+        pos = np.empty((batch, len(self.bodies), 3))
+        rot = np.empty((batch, len(self.bodies), 3, 3))
+        eye = np.eye(3)
+        for i, (parent, fixed, (lp, lr), joints) in enumerate(self._steps):
+            if parent is None:
+                p0, r0 = np.broadcast_to(fixed[0], (batch, 3)), np.broadcast_to(fixed[1], (batch, 3, 3))
+            else:
+                p0, r0 = pos[:, parent], rot[:, parent]
+            p = p0 + r0 @ lp
+            r = r0 @ lr
+            for t, adr, axis, k, k2, anchor, ref in joints:
+                if t == J.mjJNT_FREE:
+                    p, r = qpos[:, adr : adr + 3], quat_to_mat(qpos[:, adr + 3 : adr + 7])
+                elif t == J.mjJNT_HINGE:
+                    a = qpos[:, adr] - ref
+                    turn = eye + np.sin(a)[:, None, None] * k + (1.0 - np.cos(a))[:, None, None] * k2
+                    hinge = p + r @ anchor
+                    r = r @ turn
+                    p = hinge - r @ anchor
+                elif t == J.mjJNT_SLIDE:
+                    p = p + (r @ axis) * (qpos[:, adr] - ref)[:, None]
+                else:  # ball: rotation about the anchor
+                    hinge = p + r @ anchor
+                    r = r @ quat_to_mat(qpos[:, adr : adr + 4])
+                    p = hinge - r @ anchor
+            pos[:, i], rot[:, i] = p, r
+        return pos, rot

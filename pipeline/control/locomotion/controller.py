@@ -1,0 +1,337 @@
+"""The lower-body controller behind the locomotion command ``(vx, vy, yaw_rate, pelvis_height)``.
+
+Called at the control rate with the command and the 17 upper-body joint targets, it returns
+torques for all 29 G1 motors: the legs walk or stand, the upper body follows its targets, all
+from one inverse-dynamics QP on the state measured from MuJoCo (``wbc.WholeBodySolver``).
+Standing holds the feet, keeps the CoM over their midpoint and tracks the pelvis height (a
+squat). A non-zero command plans a walk (``gait.GaitPlanner``); a zero command plans a stop,
+after which the robot stands again. In single support the measured DCM is compared with the
+planned one and the next footsteps move with the error (push recovery).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pipeline.control.action import UPPER_BODY_JOINTS
+from pipeline.control.locomotion.config import LocomotionConfig
+from pipeline.control.locomotion.fall import FallDetector
+from pipeline.control.locomotion.gait import SIDES, GaitPlanner, GaitSample
+from pipeline.control.locomotion.state import StateSync
+from pipeline.control.locomotion.wbc import WholeBodySolver
+from pipeline.control.placo_model import load_placo_robot
+from pipeline.robot.config import RobotConfig
+from pipeline.sim.scene import Scene
+
+STANDING, WALKING, FALLEN = "standing", "walking", "fallen"
+
+
+@dataclass
+class LocomotionStatus:
+    """What the controller is doing, and whether the robot fell (and why)."""
+
+    mode: str = STANDING
+    time: float = 0.0  # controller time (s since reset)
+    fell: bool = False
+    fall_reason: str | None = None
+    fell_at: float | None = None
+    solve_failures: int = 0
+    replans: int = 0
+    push_adaptations: int = 0
+    timing_s: dict[str, float] = field(default_factory=lambda: {"sync": 0.0, "plan": 0.0, "solve": 0.0})
+
+    @property
+    def walking(self) -> bool:
+        return self.mode == WALKING
+
+
+def _yaw(T: np.ndarray) -> float:
+    return float(np.arctan2(T[1, 0], T[0, 0]))
+
+
+def _flat(T: np.ndarray) -> np.ndarray:
+    """The pose on the floor: z = 0, yaw only."""
+    yaw = _yaw(T)
+    out = np.eye(4)
+    out[:2, :2] = [[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]
+    out[:2, 3] = T[:2, 3]
+    return out
+
+
+class LocomotionController:
+    """Standing, walking and squatting of the G1 in physics, closed loop.
+
+    Args:
+        scene: the compiled scene (robot index, motor effort limits).
+        cfg: ``cfg.control.locomotion``.
+        robot_cfg: ``cfg.robot`` (MJCF for placo, home pose for the posture task).
+        control_hz: rate ``step`` is called at; defaults to ``scene.sim_cfg.control_hz``.
+    """
+
+    def __init__(self, scene: Scene, cfg: LocomotionConfig, robot_cfg: RobotConfig, control_hz=None):
+        self.scene, self.cfg = scene, cfg
+        self.dt = 1.0 / (control_hz or scene.sim_cfg.control_hz)
+        r = scene.robot
+        self.robot = load_placo_robot(robot_cfg)
+        self.sync = StateSync(r, self.robot)
+        ctrl = scene.model.actuator_ctrlrange[r.motor_ids]
+        self.lo, self.hi = ctrl[:, 0], ctrl[:, 1]
+        effort = dict(zip(r.joint_names, np.minimum(-self.lo, self.hi), strict=True))
+        posture = {n: robot_cfg.home.get(n, 0.0) for n in r.joint_names if n not in UPPER_BODY_JOINTS}
+        s = cfg.solver
+        self.wbc = WholeBodySolver(self.robot, s, self.dt, effort, UPPER_BODY_JOINTS, posture)
+        self.gait = GaitPlanner(self.robot, cfg.gait, s.contact.length, s.contact.width)
+        self.falls = FallDetector(scene, cfg.fall)
+        self.status = LocomotionStatus()
+        self._tau = np.zeros(len(r.joint_names))
+        self._tick, self._t, self._height = 0, 0.0, 0.0
+        self._vel = np.zeros(3)
+        self._adapted_phase, self._compensated = None, np.zeros(2)
+        self._stand: GaitSample | None = None
+        self._com, self._com_vel = np.zeros(3), np.zeros(3)
+        self._phase_dcm_end = np.zeros(2)
+        self._half_foot = 0.5 * np.array([s.contact.length, s.contact.width]) - cfg.push_recovery.cop_margin
+        import placo
+
+        self._left = placo.HumanoidRobot_Side.left
+
+    # ---------------------------------------------------------------- public API
+    def reset(self, env) -> None:
+        """Start standing where the robot is (call after ``env.reset``)."""
+        self.sync.pull(env.data)
+        self.status = LocomotionStatus()
+        self.gait.trajectory = None
+        self.gait.replans = 0
+        self._tick, self._t = 0, 0.0
+        self._stand_here()
+        self._height = float(self.robot.get_T_world_frame("pelvis")[2, 3])
+        self._tau[:] = 0.0
+        self._adapted_phase, self._compensated = None, np.zeros(2)
+        self._vel = np.zeros(3)
+
+    def step(self, env, command: np.ndarray, upper_body_targets: np.ndarray) -> np.ndarray:
+        """Torques for ``scene.robot.motor_ids`` for the next control period.
+
+        Args:
+            env: the ``SimEnv`` (its measured state is read, nothing is written).
+            command: ``(vx, vy, yaw_rate, pelvis_height)`` in the heading frame (SI units).
+            upper_body_targets: 17 joint angles in ``UPPER_BODY_JOINTS`` order.
+        """
+        st = self.status
+        t0 = time.perf_counter()
+        self.sync.pull(env.data)
+        t1 = time.perf_counter()
+        if self._tick % self.cfg.fall.check_every == 0 and st.mode != FALLEN:
+            reason = self.falls.check(env.data)
+            if reason is not None:
+                st.mode, st.fell, st.fall_reason, st.fell_at = FALLEN, True, reason, self._t
+        self._tick += 1
+        if st.mode == FALLEN:
+            st.time = self._t = self._t + self.dt
+            return np.zeros_like(self._tau)  # limp: nothing sensible is left to track
+
+        self._track_height(float(command[3]))
+        step, wanted = self._step_of(command)
+        if st.mode == STANDING and wanted:
+            self._start_walk(step)
+        if st.mode == WALKING:
+            r = self.robot
+            self._com = r.com_world()
+            self._com_vel = np.asarray(r.com_jacobian()) @ np.asarray(r.state.qd)
+            self._walk(step, wanted)
+        t2 = time.perf_counter()
+        if st.mode == WALKING:
+            self._apply(self.gait.sample(self._t), self._t)
+        else:
+            self._apply(self._stand)
+        self.wbc.set_upper_body(upper_body_targets)
+        tau, ok = self.wbc.solve()
+        if ok:
+            self._tau = np.clip(self.sync.torques(tau), self.lo, self.hi)
+        else:
+            st.solve_failures += 1  # keep the last torques for one tick rather than garbage
+        t3 = time.perf_counter()
+        st.timing_s["sync"] += t1 - t0
+        st.timing_s["plan"] += t2 - t1
+        st.timing_s["solve"] += t3 - t2
+        st.replans = self.gait.replans
+        st.time = self._t = self._t + self.dt
+        return self._tau.copy()
+
+    # ---------------------------------------------------------------- internals
+    def _track_height(self, wanted: float) -> None:
+        lo, hi = self.cfg.stand.pelvis_height_range
+        target = float(np.clip(wanted, lo, hi))
+        rate = self.cfg.stand.pelvis_height_rate * self.dt
+        self._height += float(np.clip(target - self._height, -rate, rate))
+
+    def _step_of(self, command) -> tuple[np.ndarray, bool]:
+        """Per-step displacement for a velocity command, and whether to walk at all."""
+        g = self.cfg.gait
+        # Slew-limit the velocity: starts and stops ramp instead of jumping a whole step
+        # length (symmetric ramps also cancel in the distance walked).
+        cmd = np.asarray(command[:3], dtype=float)
+        limit = np.asarray(g.max_accel) * self.dt
+        self._vel += np.clip(cmd - self._vel, -limit, limit)
+        vel = self._vel
+        deadband = np.asarray(g.command_deadband)
+        wanted = bool(np.any(np.abs(vel) > deadband) or np.any(np.abs(cmd) > deadband))
+        wanted &= self._height >= self.cfg.stand.walk_pelvis_height_min
+        period = self.gait.step_period
+        step = np.array(
+            [
+                np.clip(vel[0] * period, -g.max_step_backward, g.max_step_forward),
+                np.clip(vel[1] * period, -g.max_step_lateral, g.max_step_lateral),
+                np.clip(vel[2] * period, -g.max_step_yaw, g.max_step_yaw),
+            ]
+        )
+        return step, wanted
+
+    def _start_walk(self, step: np.ndarray) -> None:
+        r = self.robot
+        feet = {s: _flat(r.get_T_world_frame(f"{s}_foot")) for s in SIDES}
+        try:
+            self.gait.start(self._t, feet["left"], feet["right"], r.com_world(), step)
+        except RuntimeError:
+            return  # no plan from here: keep standing, try again next tick
+        self.status.mode = WALKING
+        self._adapted_phase, self._compensated = None, np.zeros(2)
+
+    def _walk(self, step: np.ndarray, wanted: bool) -> None:
+        gait, t = self.gait, self._t
+        gait.command(step, stop=not wanted)
+        offset, increment = self._push_offset(t)
+        if gait.update(t, offset) and offset is not None:
+            self._compensated = self._compensated + increment
+            self.status.push_adaptations += 1
+        if gait.finished(t):
+            end = gait.sample(gait.trajectory.t_end)
+            self._stand = self._stand_sample({s: _flat(end.feet[s]) for s in SIDES})
+            gait.trajectory = None
+            self.status.mode = STANDING
+
+    def _push_offset(self, t: float):
+        """Footstep offset for the DCM error predicted at touchdown, not yet compensated.
+
+        The measured DCM diverges from the stance CoP exponentially, so the error at the end
+        of this single support is ``e_T = xi_T - xi_ref_T`` with ``xi_T = p + (xi - p) e^(w tau)``
+        (``p`` the planned ZMP, ``tau`` the time left). Moving the landing footstep (and the
+        walk after it) by ``e_T`` puts the measured DCM where the shifted plan expects it.
+        ``xi_ref_T`` is the plan's end-of-support DCM as it was before this support's first
+        correction, so repeated corrections only add what is new.
+
+        Returns ``(offset, total)``, both ``None`` when no correction is needed.
+        """
+        pr, traj = self.cfg.push_recovery, self.gait.trajectory
+        if not pr.enabled or self.gait.stopping or traj.support_is_both(t):
+            return None, None
+        w = self.gait.omega
+        phase = traj.get_part_t_start(t)
+        if phase != self._adapted_phase:
+            self._adapted_phase, self._compensated = phase, np.zeros(2)
+            self._phase_dcm_end = np.asarray(traj.get_part_end_dcm(t, w))
+        t_end = float(traj.get_part_t_end(t))
+        tau = max(0.0, t_end - t)
+        p = np.asarray(traj.get_p_world_ZMP(t, w))[:2]
+        xi = self._com[:2] + self._com_vel[:2] / w
+        total = pr.gain * ((p + (xi - p) * np.exp(w * tau)) - self._phase_dcm_end)
+        increment = total - self._compensated
+        if tau < pr.min_time_left or np.linalg.norm(increment) < pr.deadband:
+            return None, None
+        # bound the offset in the stance foot's frame (forward, lateral), then back to the world
+        stance = "left" if traj.support_side(t) == self._left else "right"
+        T_stance = traj.get_T_world_left(t) if stance == "left" else traj.get_T_world_right(t)
+        T_land = traj.get_T_world_right(t_end) if stance == "left" else traj.get_T_world_left(t_end)
+        yaw = _yaw(T_stance)
+        c, s = np.cos(yaw), np.sin(yaw)
+        R = np.array([[c, s], [-s, c]])  # world -> stance frame
+        local = R @ increment
+        local = np.clip(local, -np.asarray(pr.max_offset), np.asarray(pr.max_offset))
+        # the landing foot must stay on its own side of the stance foot (no crossing)
+        land = R @ (np.asarray(T_land)[:2, 3] - np.asarray(T_stance)[:2, 3])
+        side = 1.0 if stance == "right" else -1.0  # the landing foot is +y of a right stance
+        lateral = side * (land[1] + local[1])
+        if lateral < pr.min_feet_width:
+            local[1] += side * (pr.min_feet_width - lateral)
+        offset = R.T @ local
+        if np.linalg.norm(offset) < 0.5 * pr.deadband:
+            return None, None
+        return offset, offset
+
+    def _dcm_feedback(self, ref: GaitSample, t: float) -> np.ndarray:
+        """Horizontal CoM acceleration that steers the measured DCM back to the plan.
+
+        ``p_d = p_ref + (1 + k / w) (xi - xi_ref)`` is the CoP that makes the DCM error decay
+        at rate ``k``, clipped to the support polygon (the feet cannot push outside it), and
+        the LIPM gives the CoM acceleration ``w^2 (c - p_d)`` it implies.
+        """
+        pr, w = self.cfg.push_recovery, self.gait.omega
+        c, v = self._com[:2], self._com_vel[:2]
+        xi = c + v / w
+        p_ref = np.asarray(self.gait.trajectory.get_p_world_ZMP(t, w))[:2]
+        p_d = p_ref + (1.0 + pr.dcm_gain / w) * (xi - ref.dcm)
+        feet = [ref.feet[s] for s in SIDES if ref.support[s]]
+        p_d = _clip_to_polygon(p_d, _support_corners(feet, self._half_foot))
+        return w * w * (c - p_d)
+
+    def _stand_here(self) -> None:
+        feet = {s: _flat(self.robot.get_T_world_frame(f"{s}_foot")) for s in SIDES}
+        self._stand = self._stand_sample(feet)
+
+    def _stand_sample(self, feet: dict[str, np.ndarray]) -> GaitSample:
+        mid = 0.5 * (feet["left"][:3, 3] + feet["right"][:3, 3])
+        yl, yr = _yaw(feet["left"]), _yaw(feet["right"])
+        yaw = float(np.arctan2(np.sin(yl) + np.sin(yr), np.cos(yl) + np.cos(yr)))
+        zero = np.zeros(3)
+        return GaitSample(
+            feet=feet,
+            feet_vel={s: zero for s in SIDES},
+            support={s: True for s in SIDES},
+            com=mid,
+            com_vel=zero,
+            dcm=mid[:2],
+            yaw=yaw,
+        )
+
+    def _apply(self, ref: GaitSample, t: float | None = None) -> None:
+        self.wbc.set_feet(ref.feet, ref.feet_vel, ref.support)
+        if t is not None and self.cfg.push_recovery.dcm_feedback:
+            acc = self._dcm_feedback(ref, t)
+            self.wbc.set_com(self._com, self._com_vel, np.array([acc[0], acc[1], 0.0]))
+        else:
+            self.wbc.set_com(ref.com, ref.com_vel)
+        self.wbc.set_pelvis(ref.yaw, self._height)
+
+
+def _support_corners(feet: list[np.ndarray], half: np.ndarray) -> np.ndarray:
+    """Corners (x, y) of the contact rectangles of ``feet`` (4x4 world poses)."""
+    local = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1]]) * half
+    return np.concatenate([T[:2, :2] @ local.T + T[:2, 3:4] for T in feet], axis=1).T
+
+
+def _clip_to_polygon(p: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """``p`` if it is inside the convex hull of ``points``, else the nearest point on it."""
+    pts = sorted(map(tuple, points))
+    hull: list = []
+    for seq in (pts, pts[::-1]):  # Andrew's monotone chain, counter-clockwise
+        start = len(hull)
+        for q in seq:
+            while len(hull) >= start + 2 and _cross(hull[-2], hull[-1], q) <= 0:
+                hull.pop()
+            hull.append(q)
+        hull.pop()
+    hull = np.asarray(hull)
+    edges = np.roll(hull, -1, axis=0) - hull
+    rel = p - hull
+    if np.all(edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0] >= 0):
+        return p
+    s = np.clip(np.sum(rel * edges, axis=1) / np.sum(edges * edges, axis=1), 0.0, 1.0)
+    nearest = hull + s[:, None] * edges
+    return nearest[np.argmin(np.sum((nearest - p) ** 2, axis=1))]
+
+
+def _cross(o, a, b) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])

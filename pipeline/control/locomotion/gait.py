@@ -1,0 +1,178 @@
+"""Gait: placo's WalkPatternGenerator behind a velocity command, replanned incrementally.
+
+A walk is planned ``planned_steps`` footsteps ahead from the current feet and CoM, then
+replanned in single support from the running trajectory (placo keeps the CoM state and the
+swing foot continuous). Replanning is the expensive part (a LIPM QP over the whole horizon,
+about 5 ms for 8 steps), so it runs at most every ``replan_period_s`` and only when it can
+change something: the command changed, the DCM error asks for a footstep correction, or the
+horizon has shrunk by a step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.control.locomotion.config import GaitConfig
+
+SIDES = ("left", "right")
+
+
+@dataclass
+class GaitSample:
+    """Planned references at one instant."""
+
+    feet: dict[str, np.ndarray]  # side -> 4x4 world pose
+    feet_vel: dict[str, np.ndarray]  # side -> linear velocity (world)
+    support: dict[str, bool]  # side -> in contact
+    com: np.ndarray  # planned CoM position (world; z = LIPM height)
+    com_vel: np.ndarray
+    dcm: np.ndarray  # planned DCM (x, y)
+    yaw: float  # planned trunk yaw
+
+
+def make_parameters(cfg: GaitConfig, foot_length: float, foot_width: float):
+    import placo
+
+    p = placo.HumanoidParameters()
+    p.single_support_duration = cfg.single_support_s
+    p.single_support_timesteps = cfg.single_support_timesteps
+    p.double_support_ratio = cfg.double_support_ratio
+    p.startend_double_support_ratio = cfg.startend_double_support_ratio
+    p.walk_com_height = cfg.com_height
+    p.walk_foot_height = cfg.foot_height
+    p.walk_foot_rise_ratio = cfg.foot_rise_ratio
+    p.feet_spacing = cfg.feet_spacing
+    p.zmp_margin = cfg.zmp_margin
+    p.foot_length, p.foot_width = foot_length, foot_width
+    p.walk_max_dx_forward = cfg.max_step_forward
+    p.walk_max_dx_backward = cfg.max_step_backward
+    p.walk_max_dy = cfg.max_step_lateral
+    p.walk_max_dtheta = cfg.max_step_yaw
+    return p
+
+
+class GaitPlanner:
+    """Footsteps and CoM trajectory for a per-step displacement ``(dx, dy, dyaw)``.
+
+    Args:
+        robot: the placo robot (only its model; plans take the CoM explicitly).
+        cfg: gait parameters.
+        foot_length, foot_width: support rectangle the ZMP must stay in (m).
+    """
+
+    def __init__(self, robot, cfg: GaitConfig, foot_length: float, foot_width: float):
+        import placo
+
+        self._placo = placo
+        self.cfg = cfg
+        self.params = make_parameters(cfg, foot_length, foot_width)
+        self.wpg = placo.WalkPatternGenerator(robot, self.params)
+        self.footsteps = placo.FootstepsPlannerRepetitive(self.params)
+        self.omega = float(np.sqrt(9.81 / cfg.com_height))
+        self.step_period = self.params.single_support_duration + self.params.double_support_duration()
+        self.trajectory = None
+        self.step = np.zeros(3)
+        self.stopping = False
+        self._last_replan = -np.inf
+        self._planned_for = None  # (step, stopping) the trajectory was last planned with
+        self.replans = 0
+
+    @property
+    def active(self) -> bool:
+        return self.trajectory is not None
+
+    def start(self, t: float, T_left: np.ndarray, T_right: np.ndarray, com: np.ndarray, step) -> None:
+        """Plan a walk from double support with the feet where they are."""
+        placo = self._placo
+        self.step, self.stopping = np.asarray(step, dtype=float), False
+        self.footsteps.configure(*self.step, self.cfg.planned_steps)
+        # Lead with the foot on the side of the motion (left for +y or a left turn).
+        lead_left = self.step[1] > 1e-6 or (abs(self.step[1]) <= 1e-6 and self.step[2] >= 0.0)
+        side = placo.HumanoidRobot_Side.left if lead_left else placo.HumanoidRobot_Side.right
+        left, right = placo.flatten_on_floor(T_left), placo.flatten_on_floor(T_right)
+        steps = self.footsteps.plan(side, left, right)
+        supports = placo.FootstepsPlanner.make_supports(
+            steps, t, True, self.params.has_double_support(), True
+        )
+        self.trajectory = self.wpg.plan(supports, np.asarray(com, dtype=float), t)
+        self._last_replan, self._planned_for = t, (tuple(self.step), False)
+        self.replans += 1
+
+    def command(self, step, stop: bool) -> None:
+        """New per-step displacement; ``stop`` asks for a few steps that end feet together."""
+        self.step, self.stopping = np.asarray(step, dtype=float), bool(stop)
+
+    def finished(self, t: float) -> bool:
+        return self.trajectory is None or t >= self.trajectory.t_end
+
+    def update(self, t: float, dcm_offset: np.ndarray | None = None) -> bool:
+        """Replan if it is allowed and useful now. Returns True when it replanned.
+
+        Args:
+            t: controller time.
+            dcm_offset: world (x, y) offset to add to the next landing footstep (push recovery).
+        """
+        traj = self.trajectory
+        if traj is None or t - self._last_replan < self.cfg.replan_period_s:
+            return False
+        if not self.wpg.can_replan_supports(traj, t):
+            return False
+        wanted = (tuple(self.step), self.stopping)
+        planned_step, planned_stop = self._planned_for
+        same = planned_stop == self.stopping and np.allclose(
+            planned_step, self.step, atol=self.cfg.step_tolerance
+        )
+        horizon_short = traj.t_end - t < (self.cfg.planned_steps - 1) * self.step_period
+        if same and dcm_offset is None and not (horizon_short and not self.stopping):
+            return False
+        n_steps = self.cfg.stop_steps if self.stopping else self.cfg.planned_steps
+        step = np.zeros(3) if self.stopping else self.step
+        self.footsteps.configure(*step, n_steps)
+        supports = self.wpg.replan_supports(self.footsteps, traj, t, self._last_replan)
+        if dcm_offset is not None:
+            _shift_future_footsteps(supports, dcm_offset)
+        self.trajectory = self.wpg.replan(supports, traj, t)
+        self._last_replan, self._planned_for = t, wanted
+        self.replans += 1
+        return True
+
+    def sample(self, t: float) -> GaitSample:
+        placo, traj = self._placo, self.trajectory
+        feet, vel, support = {}, {}, {}
+        both = traj.support_is_both(t)
+        stance = None if both else traj.support_side(t)
+        for side in SIDES:
+            s = placo.HumanoidRobot_Side.left if side == "left" else placo.HumanoidRobot_Side.right
+            feet[side] = traj.get_T_world_left(t) if side == "left" else traj.get_T_world_right(t)
+            support[side] = bool(both or stance == s)
+            # placo's foot velocity is only defined for a swinging foot
+            vel[side] = np.zeros(3) if support[side] else np.asarray(traj.get_v_world_foot(s, t))
+        R = traj.get_R_world_trunk(t)
+        return GaitSample(
+            feet=feet,
+            feet_vel=vel,
+            support=support,
+            com=np.asarray(traj.get_p_world_CoM(t)),
+            com_vel=np.asarray(traj.get_v_world_CoM(t)),
+            dcm=np.asarray(traj.get_p_world_DCM(t, self.omega)),
+            yaw=float(np.arctan2(R[1, 0], R[0, 0])),
+        )
+
+    def next_landing_time(self, t: float) -> float:
+        return float(self.trajectory.get_part_t_end(t))
+
+
+def _shift_future_footsteps(supports, offset: np.ndarray) -> None:
+    """Move every footstep after the current stance by ``offset`` (x, y): the landing foot goes
+    where the DCM is heading and the rest of the walk follows from there."""
+    stance = supports[0]
+    stance_frames = {(str(f.side), tuple(np.round(f.frame[:2, 3], 6))) for f in stance.footsteps}
+    for support in supports[1:]:
+        for footstep in support.footsteps:
+            key = (str(footstep.side), tuple(np.round(footstep.frame[:2, 3], 6)))
+            if key in stance_frames:
+                continue  # the stance foot itself stays where it is
+            x, y = footstep.frame[:2, 3]
+            footstep.set_frame_xy(float(x + offset[0]), float(y + offset[1]))

@@ -1,0 +1,59 @@
+"""Config schemas of the HOI library parts (fields ``MISSING``: values live in
+``conf/train_dit``). The model's own schemas are in :mod:`pipeline.hoi.dit.configuration_dit`;
+key actions in :mod:`pipeline.hoi.keyactions`, windows in :mod:`pipeline.hoi.windows`,
+training in :mod:`pipeline.hoi.training`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from omegaconf import MISSING
+
+
+@dataclass
+class EpisodeSource:
+    """MCAP episodes one stage wrote for one task (``artifacts/<task>/<stage>/episodes``)."""
+
+    task: str = MISSING
+    stage: str = MISSING  # scene_check today; generate_demos, mutual_finetune later
+
+
+@dataclass
+class HoiDataConfig:
+    hand_contact_m: float = MISSING  # palm-to-object-surface distance of a hand contact
+    foot_contact_m: float = MISSING  # lowest-sole-point height of a foot contact
+    holdout_every: int = MISSING  # every n-th episode of a task is held out for evaluation
+
+
+@dataclass
+class TextConfig:
+    encoder: str = MISSING  # minilm | hashing | a registered encoder
+    dim: int = MISSING
+
+
+@dataclass
+class BpsConfig:
+    points: int = MISSING
+    radius: float = MISSING  # m, ball of the basis points around the object origin
+    seed: int = MISSING
+
+
+@dataclass
+class HoiEvalConfig:
+    ankle_height_m: float = MISSING  # foot-sliding contact height H of the ankle points
+    toe_height_m: float = MISSING  # ... of the toe points
+    penetration_m: float = MISSING  # depth that counts a frame as penetrating
+    sample_seed: int = MISSING
+    write_samples: int = MISSING  # generated episodes written per task (kinematic MCAP)
+
+
+@dataclass
+class TrainConfig:
+    steps: int = MISSING
+    batch_size: int = MISSING
+    lr: float = MISSING
+    weight_decay: float = MISSING
+    grad_clip: float = MISSING
+    log_every: int = MISSING
+    checkpoint_every: int = MISSING
+    resume: bool = MISSING

@@ -1,0 +1,89 @@
+"""DDPM over key-action tokens: noise schedule, x0-prediction L1 loss, and two samplers
+(ancestral DDPM over every step; deterministic DDIM over a subset) with in-filling: after every
+denoising step the masked channels of the x0 estimate are replaced by the condition, so the
+returned sample equals the condition wherever the mask is set."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+from pipeline.hoi.dit.configuration_dit import DiffusionConfig
+
+SAMPLERS = ("ddpm", "ddim")
+
+
+def make_betas(steps: int, schedule: str) -> torch.Tensor:
+    if schedule == "linear":
+        return torch.linspace(1e-4, 0.02, steps, dtype=torch.float64)
+    if schedule == "cosine":  # Nichol & Dhariwal (2021)
+        s = 0.008
+        f = torch.cos((torch.arange(steps + 1, dtype=torch.float64) / steps + s) / (1 + s) * math.pi / 2) ** 2
+        return torch.clip(1 - f[1:] / f[:-1], 0, 0.999)
+    raise ValueError(f"diffusion.schedule '{schedule}' is not one of ['cosine', 'linear']")
+
+
+class Diffusion:
+    def __init__(self, cfg: DiffusionConfig):
+        self.steps = cfg.steps
+        self.betas = make_betas(cfg.steps, cfg.schedule)
+        self.abar = torch.cumprod(1 - self.betas, dim=0)
+
+    def _abar(self, n: torch.Tensor) -> torch.Tensor:
+        return self.abar[n].float()[:, None, None]
+
+    def q_sample(self, x0: torch.Tensor, n: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
+        a = self._abar(n)
+        return a.sqrt() * x0 + (1 - a).sqrt() * noise
+
+    def loss(self, model, batch: dict[str, torch.Tensor], generator: torch.Generator | None = None):
+        """L1 between the predicted and the true clean tokens (over valid tokens)."""
+        x0 = batch["x"]
+        n = torch.randint(0, self.steps, (x0.shape[0],), generator=generator)
+        noise = torch.randn(x0.shape, generator=generator)
+        pred = model(
+            self.q_sample(x0, n, noise), n, batch["cond"], batch["mask"], batch["text"], batch["bps"]
+        )
+        return (pred - x0).abs().mean()
+
+    @torch.no_grad()
+    def sample(
+        self,
+        model,
+        cond: torch.Tensor,
+        mask: torch.Tensor,
+        text: torch.Tensor,
+        bps: torch.Tensor,
+        sampler: str = "ddim",
+        ddim_steps: int = 20,
+        generator: torch.Generator | None = None,
+    ) -> torch.Tensor:
+        """A sample [B, K, C] given the masked-motion condition (normalized units)."""
+        if sampler not in SAMPLERS:
+            raise ValueError(f"sampler '{sampler}' is not one of {SAMPLERS}")
+        x = torch.randn(cond.shape, generator=generator)
+        if sampler == "ddpm":
+            seq = list(range(self.steps - 1, -1, -1))
+        else:
+            count = max(1, min(ddim_steps, self.steps))
+            seq = sorted({round(v) for v in torch.linspace(0, self.steps - 1, count).tolist()}, reverse=True)
+        x0 = x
+        for i, n in enumerate(seq):
+            nb = torch.full((x.shape[0],), n, dtype=torch.long)
+            x0 = model(x, nb, cond, mask, text, bps)
+            x0 = mask * cond + (1 - mask) * x0
+            prev = seq[i + 1] if i + 1 < len(seq) else -1
+            if prev < 0:
+                break
+            a, a_prev = self.abar[n].item(), self.abar[prev].item()
+            if sampler == "ddim":
+                eps = (x - math.sqrt(a) * x0) / math.sqrt(1 - a)
+                x = math.sqrt(a_prev) * x0 + math.sqrt(1 - a_prev) * eps
+            else:  # posterior q(x_{n-1} | x_n, x0)
+                beta = self.betas[n].item()
+                c0 = math.sqrt(a_prev) * beta / (1 - a)
+                cn = math.sqrt(1 - beta) * (1 - a_prev) / (1 - a)
+                var = beta * (1 - a_prev) / (1 - a)
+                x = c0 * x0 + cn * x + math.sqrt(var) * torch.randn(x.shape, generator=generator)
+        return x0

@@ -1,0 +1,42 @@
+"""Configuration of the key-action DiT denoiser and its diffusion process."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from omegaconf import MISSING
+
+
+@dataclass
+class DitConfig:
+    """Denoiser size (``conf/train_dit`` ``model``; the profiles scale it)."""
+
+    hidden: int = MISSING  # token width
+    layers: int = MISSING  # transformer blocks
+    heads: int = MISSING
+    mlp_ratio: float = MISSING
+    dropout: float = MISSING
+    bps_hidden: int = MISSING  # hidden width of the BPS MLP
+
+
+@dataclass
+class DiffusionConfig:
+    steps: int = MISSING  # DDPM steps N
+    schedule: str = MISSING  # cosine | linear
+
+
+@dataclass
+class SamplingConfig:
+    sampler: str = MISSING  # ddpm | ddim
+    ddim_steps: int = MISSING
+    output_hz: float = MISSING  # rate of the dense output motion (the control rate)
+
+
+@dataclass
+class DitShape:
+    """What the data fixes: token channels, tokens per window, condition sizes."""
+
+    channels: int
+    tokens: int
+    text_dim: int
+    bps_points: int

@@ -1,0 +1,158 @@
+"""The key-action HOI generator: denoiser, diffusion, normalizer and per-task conditions in
+one object that saves to and loads from one checkpoint, and generates long motions
+autoregressively over overlapping windows."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from pipeline.hoi import rotation as rot
+from pipeline.hoi.dataset import Normalizer, TaskContext
+from pipeline.hoi.diffusion import Diffusion
+from pipeline.hoi.dit.configuration_dit import DiffusionConfig, DitConfig, DitShape, SamplingConfig
+from pipeline.hoi.dit.modeling_dit import DitDenoiser
+from pipeline.hoi.interpolation import interpolate, uniform_times
+from pipeline.hoi.masks import condition_mask
+from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
+from pipeline.hoi.windows import WindowConfig, from_tokens, tokens, window_plan
+
+
+@dataclass
+class HoiQuery:
+    """What to generate, in the global frame.
+
+    Attributes:
+        task: task name (selects the BPS); prompt: the text.
+        initial: one frame, the initial humanoid and object pose (its time is the start).
+        n_keys: number of key actions to generate (>= window keys).
+        waypoints: global key index -> object (x, y).
+        target: final object position (x, y, z).
+    """
+
+    task: str
+    prompt: str
+    initial: HoiSequence
+    n_keys: int
+    waypoints: dict[int, np.ndarray]
+    target: np.ndarray
+
+
+def query_from_keys(keys: HoiSequence, task: str, prompt: str, waypoint_every: int) -> HoiQuery:
+    """The query whose answer ``keys`` is (conditions taken from ground truth)."""
+    wps = {g: keys.obj_pos[g, :2].copy() for g in range(1, len(keys)) if g % waypoint_every == 0}
+    return HoiQuery(task, prompt, keys.take([0]), len(keys), wps, keys.obj_pos[-1].copy())
+
+
+def _to_frame(p: np.ndarray, frame: PlanarFrame) -> np.ndarray:
+    p3 = np.zeros(3)
+    p3[: len(p)] = p
+    out = rot.rot_z(-frame.yaw) @ (p3 - np.array([frame.x, frame.y, 0.0]))
+    return out[: len(p)]
+
+
+class HoiGenerator:
+    def __init__(
+        self,
+        dit: DitConfig,
+        diffusion: DiffusionConfig,
+        window: WindowConfig,
+        shape: DitShape,
+        normalizer: Normalizer,
+        contexts: dict[str, TaskContext],
+        basis: np.ndarray,
+        names: dict[str, list[str]],
+    ):
+        self.dit_cfg, self.diffusion_cfg, self.window = dit, diffusion, window
+        self.shape, self.normalizer, self.contexts, self.basis = shape, normalizer, contexts, basis
+        self.names = names  # joint_names, keypoint_names
+        self.model = DitDenoiser(dit, shape)
+        self.diffusion = Diffusion(diffusion)
+
+    # -- checkpoints ---------------------------------------------------------------------
+    def state(self) -> dict:
+        return {
+            "configs": {
+                "dit": dataclasses.asdict(self.dit_cfg),
+                "diffusion": dataclasses.asdict(self.diffusion_cfg),
+                "window": dataclasses.asdict(self.window),
+                "shape": dataclasses.asdict(self.shape),
+            },
+            "model": self.model.state_dict(),
+            "normalizer": self.normalizer.state(),
+            "contexts": {k: dataclasses.asdict(c) for k, c in self.contexts.items()},
+            "basis": self.basis,
+            "names": self.names,
+        }
+
+    @classmethod
+    def from_state(cls, state: dict) -> HoiGenerator:
+        c = state["configs"]
+        gen = cls(
+            DitConfig(**c["dit"]),
+            DiffusionConfig(**c["diffusion"]),
+            WindowConfig(**c["window"]),
+            DitShape(**c["shape"]),
+            Normalizer.from_state(state["normalizer"]),
+            {k: TaskContext(**v) for k, v in state["contexts"].items()},
+            state["basis"],
+            state["names"],
+        )
+        gen.model.load_state_dict(state["model"])
+        return gen
+
+    # -- generation ----------------------------------------------------------------------
+    def _like(self) -> HoiSequence:
+        return HoiSequence.from_features(
+            np.zeros(1), np.zeros((1, self.shape.channels - 1)), self.names["joint_names"],
+            self.names["keypoint_names"],
+        )  # fmt: skip
+
+    @torch.no_grad()
+    def generate_keys(self, query: HoiQuery, sampling: SamplingConfig, seed: int) -> HoiSequence:
+        """Autoregressive key actions: each window's prefix is the previous windows' output."""
+        self.model.eval()
+        k, like = self.window.keys, self._like()
+        n = max(query.n_keys, k)
+        ctx = self.contexts[query.task]
+        text = torch.as_tensor(ctx.text[ctx.prompts.index(query.prompt)] if query.prompt in ctx.prompts
+                               else ctx.text[0])[None]  # fmt: skip
+        bps = torch.as_tensor(ctx.bps)[None]
+        feats = np.zeros((n, self.shape.channels - 1))
+        times = np.zeros(n)
+        feats[0], times[0] = query.initial.features()[0], query.initial.t[0]
+        gen = torch.Generator().manual_seed(seed)
+        for w in window_plan(n, self.window):
+            span = slice(w.start, w.start + w.prefix)
+            prefix = HoiSequence.from_features(
+                times[span], feats[span], like.joint_names, like.keypoint_names
+            )
+            frame = PlanarFrame.of_root(prefix, 0)
+            mask = condition_mask(w, k, like.layout, self.window.waypoint_every)
+            cond = np.zeros_like(mask, dtype=np.float64)
+            cond[: w.prefix] = tokens(to_canonical(prefix, frame))
+            cond[0, 0] = 0.0
+            xy = like.layout.slices["obj_pos"].start + 1
+            for slot in range(w.prefix, k):
+                if mask[slot, xy] and (w.start + slot) in query.waypoints:
+                    cond[slot, xy : xy + 2] = _to_frame(query.waypoints[w.start + slot], frame)
+            if w.is_last:
+                cond[k - 1, xy : xy + 3] = _to_frame(np.asarray(query.target, dtype=np.float64), frame)
+            c = torch.as_tensor(self.normalizer.norm(cond).astype(np.float32) * mask)[None]
+            m = torch.as_tensor(mask)[None]
+            x = self.diffusion.sample(self.model, c, m, text, bps, sampling.sampler, sampling.ddim_steps, gen)
+            x = self.normalizer.denorm(x[0].numpy().astype(np.float64))
+            x[: w.prefix] = cond[: w.prefix]  # exact (denorm(norm(v)) rounds in float32)
+            part = from_tokens(x, frame, times[w.start], like)
+            feats[w.start : w.start + k], times[w.start : w.start + k] = part.features(), part.t
+        out = HoiSequence.from_features(times, feats, like.joint_names, like.keypoint_names)
+        return out.take(slice(0, query.n_keys)) if query.n_keys < n else out
+
+    def generate_dense(self, query: HoiQuery, sampling: SamplingConfig, seed: int, contact_mode: str):
+        """Key actions, then the dense motion at ``sampling.output_hz``: (keys, dense)."""
+        keys = self.generate_keys(query, sampling, seed)
+        t = keys.t[0] + uniform_times(keys.t[-1] - keys.t[0], sampling.output_hz)
+        return keys, interpolate(keys, t, contact_mode)

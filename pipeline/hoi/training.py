@@ -1,0 +1,106 @@
+"""Training loop of the key-action DiT: L1 x0 loss, AdamW, DVCLive curves, atomic
+checkpoints every ``checkpoint_every`` steps, and resume from the last checkpoint when the
+run's fingerprint (config + data) matches."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from pipeline.artifacts.atomic import atomic_path
+from pipeline.hoi.config import TrainConfig
+from pipeline.hoi.dataset import Sample, make_batch
+from pipeline.hoi.generator import HoiGenerator
+
+__all__ = ["TrainConfig", "TrainResult", "train"]
+
+
+@dataclass
+class TrainResult:
+    steps: int
+    resumed_from: int  # step the run resumed at (0: fresh)
+    losses: list[tuple[int, float]] = field(default_factory=list)  # (step, loss) logged
+    wall_s: float = 0.0
+
+
+def fingerprint(*parts) -> str:
+    """A stable hash of JSON-able config and data descriptions."""
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def save_checkpoint(path: Path, gen: HoiGenerator, opt, step: int, fp: str, rng: np.random.Generator) -> None:
+    state = {"generator": gen.state(), "optimizer": opt.state_dict(), "step": step, "fingerprint": fp,
+             "torch_rng": torch.get_rng_state(), "numpy_rng": rng.bit_generator.state}  # fmt: skip
+    with atomic_path(path) as tmp:
+        torch.save(state, tmp)
+
+
+def load_checkpoint(path: Path) -> dict:
+    return torch.load(path, map_location="cpu", weights_only=False)
+
+
+def train(
+    gen: HoiGenerator,
+    samples: list[Sample],
+    cfg: TrainConfig,
+    checkpoint: Path,
+    live_dir: Path | None,
+    seed: int,
+    fp: str,
+) -> TrainResult:
+    """Train ``gen.model`` on ``samples``; resumes from ``checkpoint`` when allowed."""
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    opt = torch.optim.AdamW(gen.model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    start = 0
+    if cfg.resume and checkpoint.exists():
+        state = load_checkpoint(checkpoint)
+        if state.get("fingerprint") == fp:
+            gen.model.load_state_dict(state["generator"]["model"])
+            opt.load_state_dict(state["optimizer"])
+            start = int(state["step"])
+            torch.set_rng_state(state["torch_rng"])
+            rng.bit_generator.state = state["numpy_rng"]
+    live = _live(live_dir, resume=start > 0)
+    result = TrainResult(steps=start, resumed_from=start)
+    t0 = time.perf_counter()
+    gen.model.train()
+    for step in range(start + 1, cfg.steps + 1):
+        idx = rng.integers(len(samples), size=cfg.batch_size)
+        batch = make_batch([samples[i] for i in idx], gen.contexts, gen.normalizer, rng)
+        loss = gen.diffusion.loss(gen.model, batch)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        if cfg.grad_clip > 0:
+            torch.nn.utils.clip_grad_norm_(gen.model.parameters(), cfg.grad_clip)
+        opt.step()
+        if step % cfg.log_every == 0 or step == cfg.steps:
+            result.losses.append((step, loss.item()))
+            if live is not None:
+                live.step = step
+                live.log_metric("train/loss", loss.item())
+                live.next_step()
+        if step % cfg.checkpoint_every == 0 or step == cfg.steps:
+            save_checkpoint(checkpoint, gen, opt, step, fp, rng)
+        result.steps = step
+    if start >= cfg.steps and not checkpoint.exists():
+        save_checkpoint(checkpoint, gen, opt, start, fp, rng)
+    if live is not None:
+        live.end()
+    result.wall_s = time.perf_counter() - t0
+    gen.model.eval()
+    return result
+
+
+def _live(live_dir: Path | None, resume: bool):
+    if live_dir is None:
+        return None
+    from dvclive import Live
+
+    return Live(str(live_dir), resume=resume, save_dvc_exp=False, dvcyaml=None, report=None)

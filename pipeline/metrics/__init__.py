@@ -1,0 +1,1 @@
+"""Reusable metrics: condition matching, contacts, deviation from ground truth, physics."""

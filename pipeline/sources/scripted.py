@@ -1,0 +1,141 @@
+"""Executing a task's scripted source demonstration in physics and recording it.
+
+The script (``pipeline/task/demo.py``) runs through the controller facade on the sampled
+layout; the state is recorded at ``sim.state_hz`` and the hybrid action at ``sim.dataset_hz``
+into an MCAP episode. The script's phase labels and their frames go into the episode
+metadata (``extra.script``) as ground truth for testing annotation; annotation never reads
+them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from pipeline.artifacts.mcap_episode import EpisodeWriter
+from pipeline.control.facade.controller import WholeBodyController
+from pipeline.control.ik.solver import PalmTarget
+from pipeline.errors import ConfigError
+from pipeline.sim.env import SimEnv
+from pipeline.sim.recorder import StateRecorder, episode_meta
+from pipeline.sim.spatial import quat_yaw, rotate_z
+from pipeline.task.demo import DemoStep
+from pipeline.task.success import SuccessEvaluator
+
+KINDS = ("walk_to", "reach", "move", "grasp", "hold")
+
+
+@dataclass
+class DemoResult:
+    success: bool
+    status: str  # done | the failing motion's status
+    reason: str
+    duration_s: float
+    phases: list[dict] = field(default_factory=list)  # label, step kind, start/end state frames
+
+
+def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
+    for i, step in enumerate(steps):
+        given = [k for k in KINDS if getattr(step, k) is not None]
+        if len(given) != 1:
+            raise ConfigError(f"{where}: demo.steps[{i}]: give exactly one of {', '.join(KINDS)} (got {given})")
+        obj = getattr(getattr(step, given[0]), "object", None)
+        if obj is not None and obj not in entities:
+            raise ConfigError(f"{where}: demo.steps[{i}].{given[0]}.object: unknown entity '{obj}'")
+
+
+class _Recorder:
+    """Records at the state and dataset rates from the controller's tick hook."""
+
+    def __init__(self, writer: EpisodeWriter, env: SimEnv, controller: WholeBodyController, on_state):
+        self.rec, self.env, self.c, self.on_state = StateRecorder(writer, env), env, controller, on_state
+        sim = env.scene.sim_cfg
+        self.state_dt, self.action_dt = 1.0 / sim.state_hz, 1.0 / sim.dataset_hz
+        self.next_state = self.next_action = env.time
+        self.frames = 0
+
+    def __call__(self, env: SimEnv) -> None:
+        if env.time + 1e-9 >= self.next_state:
+            self.rec.record_state()
+            self.on_state(env)
+            self.frames += 1
+            self.next_state += self.state_dt
+        if env.time + 1e-9 >= self.next_action:
+            self.rec.record_action(self.c.action.to_vector())
+            self.next_action += self.action_dt
+
+
+def _object_frame(env: SimEnv, name: str) -> tuple[np.ndarray, float]:
+    """Position and yaw of an entity or a fixture's moving part (e.g. a button)."""
+    body = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, name)
+    return env.data.xpos[body].copy(), quat_yaw(env.data.xquat[body])
+
+
+def run_demo(env: SimEnv, cfg, path, cfg_dict: dict, seed: int | None) -> DemoResult:
+    """Reset ``env`` (``seed`` None: the nominal layout), run the task's script and record it
+    to the MCAP episode ``path`` (written atomically, also when the script fails)."""
+    task = env.scene.task
+    where = f"tasks/{task.name}.yaml"
+    parts = {b.name for e in [*task.fixtures, *task.objects] for b in e.bodies}
+    check_steps(task.demo.steps, where, set(env.scene.entities) | parts)
+    if not task.demo.steps:
+        raise ConfigError(f"{where}: demo.steps: the task declares no scripted demonstration")
+    env.reset(seed)
+    meta = episode_meta(env, cfg_dict, -1 if seed is None else seed,
+                        extra={"stage": "source_demo", "source": "scripted"})
+    with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
+        return _execute(env, cfg, writer)
+
+
+def _execute(env: SimEnv, cfg, writer: EpisodeWriter) -> DemoResult:
+    task = env.scene.task
+    evaluator = SuccessEvaluator(env.scene)
+    evaluator.reset(env.data)
+    controller = WholeBodyController(env, cfg)
+    rec = _Recorder(writer, env, controller, lambda e: evaluator.update(e.data))
+    controller.on_tick.append(rec)
+    rec(env)  # the initial state
+    phases, t0 = [], env.time
+    status, reason = "done", ""
+    for i, step in enumerate(task.demo.steps):
+        start = rec.frames
+        result = _run_step(controller, env, step)
+        phases.append({"label": step.label, "kind": next(k for k in KINDS if getattr(step, k) is not None),
+                       "start_frame": start, "end_frame": max(start, rec.frames - 1),
+                       "status": result.status, "details": result.details})  # fmt: skip
+        if not result.ok:
+            status, reason = result.status, f"demo.steps[{i}] ({step.label or phases[-1]['kind']}): {result.reason}"
+            break
+        if env.time - t0 > task.demo.timeout_s:
+            status, reason = "timeout", f"script longer than demo.timeout_s = {task.demo.timeout_s}"
+            break
+    success = evaluator.result()
+    meta = writer.meta
+    meta.extra.update(script=phases, success_ever=success.ever, success_final=success.final,
+                      demo_status=status, demo_reason=reason)  # fmt: skip
+    return DemoResult(success.ever and status == "done", status, reason, env.time - t0, phases)
+
+
+def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
+    if step.walk_to is not None:
+        w = step.walk_to
+        pos, yaw = _object_frame(env, w.object)
+        goal = pos + rotate_z(np.array([w.pos[0], w.pos[1], 0.0]), yaw)
+        return c.walk_to(float(goal[0]), float(goal[1]), yaw + math.radians(w.yaw_deg), timeout_s=30.0)
+    if step.reach is not None:
+        pos, yaw = _object_frame(env, step.reach.object)
+        targets = [PalmTarget(site, pos + rotate_z(np.asarray(p, float), yaw))
+                   for site, p in step.reach.palms.items()]  # fmt: skip
+        return c.reach(targets, tolerance=step.reach.tolerance)
+    if step.move is not None:
+        r = env.scene.robot
+        targets = [PalmTarget(site, env.data.site_xpos[r.palm_site_ids[site.split("_")[0]]] + np.asarray(d))
+                   for site, d in step.move.palms.items()]  # fmt: skip
+        return c.reach(targets, tolerance=step.move.tolerance)
+    if step.grasp is not None:
+        c.action.grasp[:] = [step.grasp.left, step.grasp.right]
+        return c.stand(0.2)
+    return c.stand(float(step.hold))

@@ -1,0 +1,54 @@
+# Box Lift Floor (HumanoidMimicGen LMBoxLiftFloor): walk to a long box lying on the floor 1 m
+# ahead, squat, and lift it with both palms.
+# Published: no fixtures; longbox_a08 (scale 1.8, density 1, friction (2, 1, 1)) at
+# x 1.0 +- 0.02, y +-0.02, yaw 180 +- 3.6, dropped from 0.05 m above its resting height; robot
+# at the origin; success = box z > 0.10 AND upright (z-axis z component > 0.8), no grasp term.
+# Chosen (not published): box 0.50 x 0.30 x 0.25 m (long axis along x, 0.30 m between the
+# palms), 1.2 kg, origin at its centre.
+# Differences: the origin is the box centre, so "box z > 0.10" is read as "bottom 10 cm above
+# the floor" (origin >= 0.225 m; the published resting origin height is not known); the box
+# starts 1 mm above the floor instead of being dropped from 5 cm; rubber palms, not Dex3 hands.
+name: box_lift_floor
+description: Lift the long box from the floor with both hands.
+prompts:
+  - Lift up the box.
+  - Pick up the box from the floor with both hands.
+horizon_s: 25.0
+robot:
+  pos: [0.0, 0.0]
+  yaw_deg: 0.0
+objects:
+  - name: box
+    placement: {pos: [1.0, 0.0, 0.126], yaw_deg: 180.0}
+    randomize: {x: [-0.02, 0.02], y: [-0.02, 0.02], yaw_deg: [-3.6, 3.6]}
+    mass: 1.2
+    friction: [2.0, 0.005, 0.0001]
+    geoms:
+      - {name: body, type: box, size: [0.25, 0.15, 0.125], rgba: [0.62, 0.5, 0.36, 1]}
+    sites:
+      - {name: bottom, pos: [0.0, 0.0, -0.125]}
+skills:
+  - name: lift_box
+    end_effectors: [left_palm, right_palm]
+    object: box
+success:
+  predicate:
+    all:
+      - height: {body: box, min: 0.225}
+      - upright: {body: box, min_cos: 0.8}
+# Constructed states (world coordinates of the nominal layout).
+examples:
+  - name: lifted_level
+    success: true
+    objects: {box: {pos: [0.5, 0.0, 0.45], yaw_deg: 180.0}}
+  - name: lifted_tilted_30_deg  # cos 30 = 0.87 > 0.8
+    success: true
+    objects: {box: {pos: [0.5, 0.0, 0.45], euler_deg: [30.0, 0.0, 180.0]}}
+  - name: on_floor
+    success: false
+  - name: lifted_7_cm_only
+    success: false
+    objects: {box: {pos: [0.5, 0.0, 0.195], yaw_deg: 180.0}}
+  - name: lifted_tilted_45_deg  # cos 45 = 0.71 < 0.8
+    success: false
+    objects: {box: {pos: [0.5, 0.0, 0.45], euler_deg: [0.0, 45.0, 180.0]}}

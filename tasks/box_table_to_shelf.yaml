@@ -1,0 +1,106 @@
+# Box Table To Shelf (HumanoidMimicGen LMBoxTableToShelf = LMBoxTableToShelfStaticIndustrial):
+# lift a box with handles off a lab table with both palms, turn right and put it on the
+# second board of a shelf rack.
+# Published: lab_table (static) at (1.22, 0), yaw 90; shelf_a12 (scale 0.8, static) at
+# (0.55, -0.83), yaw 90; four invisible boards on the rack's spawn sites 0-3; lab_box_handles_v2
+# (default density 10, friction 1) fixed on the table top at world (1.0787, 0.0216), yaw 180,
+# no object randomization; robot at x 0.73, y U[-0.06, 0.06], yaw 0, arms raised (shoulder
+# roll +-0.15, elbows -0.35); success = IsStatic(box) AND IsUpright(box, 0.95) AND box in
+# contact with shelf_board_1. (The published data-gen place subtask names shelf_board_3.)
+# Chosen (not published): lab table 0.6 (world x) x 1.0 m, top at 0.74 m; the rack is the
+# scale-1 rack of pick_drill_from_holder (0.45 x 0.90 x 1.70 m, boards at 0.10, 0.75, 1.20,
+# 1.65 m) scaled by 0.8: 0.36 x 0.72 x 1.36 m, boards (top surfaces) at 0.08, 0.60, 0.96,
+# 1.32 m, open on all sides; box 0.24 x 0.28 x 0.14 m with two 8 cm side handles (0.32 m
+# over the handles, between the palms), 1.0 kg, origin at its centre. The box is 0.14 m tall
+# so the raised hands start 3 cm above it.
+# Differences: the boards are the rack's own geoms (board_0..3, board_1 at 0.60 m, the
+# published level is not known) instead of separate invisible boards 1.5 cm below the spawn
+# sites; rubber palms instead of Dex3 hands.
+name: box_table_to_shelf
+description: Pick up the box from the table with both hands and place it on the shelf.
+prompts:
+  - Place box on shelf.
+  - Put the box from the table onto the second shelf board.
+horizon_s: 25.0
+robot:
+  pos: [0.73, 0.0]
+  yaw_deg: 0.0
+  randomize: {y: [-0.06, 0.06]}
+  joints:
+    left_shoulder_roll_joint: 0.15
+    right_shoulder_roll_joint: -0.15
+    left_elbow_joint: -0.35
+    right_elbow_joint: -0.35
+fixtures:
+  - name: lab_table
+    placement: {pos: [1.22, 0.0, 0.0], yaw_deg: 90.0}
+    friction: [1.0, 0.005, 0.0001]
+    geoms:
+      - {name: top, type: box, size: [0.5, 0.3, 0.02], pos: [0.0, 0.0, 0.72], rgba: [0.85, 0.85, 0.82, 1]}
+      - {name: leg_fl, type: box, size: [0.025, 0.025, 0.36], pos: [0.46, 0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: leg_fr, type: box, size: [0.025, 0.025, 0.36], pos: [0.46, -0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: leg_bl, type: box, size: [0.025, 0.025, 0.36], pos: [-0.46, 0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: leg_br, type: box, size: [0.025, 0.025, 0.36], pos: [-0.46, -0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
+    sites:
+      - {name: top, pos: [0.0, 0.0, 0.74]}
+  - name: shelf
+    placement: {pos: [0.55, -0.83, 0.0], yaw_deg: 90.0}
+    friction: [1.0, 0.005, 0.0001]
+    geoms:
+      - {name: post_fl, type: box, size: [0.016, 0.016, 0.68], pos: [0.164, 0.344, 0.68], rgba: [0.35, 0.4, 0.5, 1]}
+      - {name: post_fr, type: box, size: [0.016, 0.016, 0.68], pos: [0.164, -0.344, 0.68], rgba: [0.35, 0.4, 0.5, 1]}
+      - {name: post_bl, type: box, size: [0.016, 0.016, 0.68], pos: [-0.164, 0.344, 0.68], rgba: [0.35, 0.4, 0.5, 1]}
+      - {name: post_br, type: box, size: [0.016, 0.016, 0.68], pos: [-0.164, -0.344, 0.68], rgba: [0.35, 0.4, 0.5, 1]}
+      - {name: board_0, type: box, size: [0.18, 0.36, 0.008], pos: [0.0, 0.0, 0.072], rgba: [0.6, 0.6, 0.62, 1]}
+      - {name: board_1, type: box, size: [0.18, 0.36, 0.008], pos: [0.0, 0.0, 0.592], rgba: [0.6, 0.6, 0.62, 1]}
+      - {name: board_2, type: box, size: [0.18, 0.36, 0.008], pos: [0.0, 0.0, 0.952], rgba: [0.6, 0.6, 0.62, 1]}
+      - {name: board_3, type: box, size: [0.18, 0.36, 0.008], pos: [0.0, 0.0, 1.312], rgba: [0.6, 0.6, 0.62, 1]}
+    sites:
+      - {name: level_0, pos: [0.0, 0.0, 0.08]}
+      - {name: level_1, pos: [0.0, 0.0, 0.60]}
+      - {name: level_2, pos: [0.0, 0.0, 0.96]}
+      - {name: level_3, pos: [0.0, 0.0, 1.32]}
+objects:
+  - name: box
+    # Table corner (-0.371296, 0.581634) + (0.23, -0.56): table + (-0.1413, 0.0216), i.e. world
+    # (1.0787, 0.0216); bottom 0.5 mm above the top.
+    placement: {relative_to: lab_table/top, pos: [-0.1413, 0.0216, 0.0705], yaw_deg: 180.0}
+    mass: 1.0
+    friction: [1.0, 0.005, 0.0001]
+    geoms:
+      - {name: body, type: box, size: [0.12, 0.14, 0.07], rgba: [0.3, 0.45, 0.7, 1]}
+      - {name: handle_l, type: box, size: [0.04, 0.01, 0.012], pos: [0.0, 0.15, 0.02], rgba: [0.15, 0.15, 0.15, 1]}
+      - {name: handle_r, type: box, size: [0.04, 0.01, 0.012], pos: [0.0, -0.15, 0.02], rgba: [0.15, 0.15, 0.15, 1]}
+    sites:
+      - {name: bottom, pos: [0.0, 0.0, -0.07]}
+skills:
+  - name: pick_box
+    end_effectors: [left_palm, right_palm]
+    object: box
+  - name: place_box
+    end_effectors: [left_palm, right_palm]
+    object: shelf
+    after: [pick_box]
+success:
+  predicate:
+    all:
+      - static: {body: box}
+      - upright: {body: box, min_cos: 0.95}
+      - contact: {a: box, b: shelf/board_1}
+# Constructed states (world coordinates of the nominal layout; board_1's top at 0.60 m, the
+# rack centred at (0.55, -0.83)). "On a board" puts the box bottom 1 mm into it.
+examples:
+  - name: on_board_1
+    success: true
+    objects: {box: {pos: [0.55, -0.83, 0.669], yaw_deg: 90.0}}
+  - name: on_table
+    success: false
+  - name: on_board_2
+    success: false
+    objects: {box: {pos: [0.55, -0.83, 1.029], yaw_deg: 90.0}}
+  - name: on_board_1_still_moving
+    success: false
+    objects: {box: {pos: [0.55, -0.83, 0.669], yaw_deg: 90.0, lin_vel: [0.0, 0.05, 0.0]}}
+  - name: on_board_1_tilted_20_deg  # cos 20 = 0.94 < 0.95
+    success: false
+    objects: {box: {pos: [0.55, -0.83, 0.669], euler_deg: [20.0, 0.0, 90.0]}}

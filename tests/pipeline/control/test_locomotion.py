@@ -1,0 +1,96 @@
+"""The lower-body controller in physics: a short walk, standing, a squat, fall detection."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pipeline.config.compose import compose
+from pipeline.config.validate import validate
+from pipeline.control.action import UPPER_BODY_JOINTS
+from pipeline.errors import ConfigError
+from tests.conftest import load_config
+
+WALK_HEIGHT = 0.75
+
+
+@pytest.fixture(scope="module")
+def setup():
+    from pipeline.control.locomotion import LocomotionController
+    from pipeline.sim.env import SimEnv
+    from pipeline.sim.scene import build_scene
+
+    cfg = load_config("task=box_lift", "profile=smoke")
+    task = dataclasses.replace(cfg.task, name="floor", fixtures=[], objects=[], skills=[])
+    scene = build_scene(cfg.robot, task, cfg.sim)
+    env = SimEnv(scene)
+    ctl = LocomotionController(scene, cfg.control.locomotion, cfg.robot)
+    upper = np.array([cfg.robot.home.get(j, 0.0) for j in UPPER_BODY_JOINTS])
+    return cfg, env, ctl, upper
+
+
+def _run(setup, seconds: float, command, push=None) -> None:
+    """Run the controller; ``command(t)`` gives the 4-D command, ``push(t)`` a pelvis force."""
+    cfg, env, ctl, upper = setup
+    r = env.scene.robot
+    n_sub = round(cfg.sim.physics_hz * ctl.dt)
+    ctrl = np.zeros(env.model.nu)
+    while env.time < seconds:
+        env.data.xfrc_applied[r.base_body, :3] = 0.0 if push is None else push(env.time)
+        ctrl[r.motor_ids] = ctl.step(env, np.asarray(command(env.time), dtype=float), upper)
+        env.step(ctrl, n=n_sub)
+    env.data.xfrc_applied[r.base_body] = 0.0
+
+
+def _reset(setup):
+    _, env, ctl, _ = setup
+    env.reset(None)
+    ctl.reset(env)
+    return env, ctl
+
+
+def test_config_validates_and_rejects_unknown_keys():
+    cfg = validate(compose(["task=box_lift"]), "conf/")
+    loco = cfg.control.locomotion
+    assert loco.gait.single_support_s > 0 and loco.solver.contact.mu > 0
+    assert loco.fall.min_pelvis_height == pytest.approx(0.3)
+    with pytest.raises(ConfigError, match="bogus"):
+        validate(compose(["task=box_lift", "+control.locomotion.gait.bogus=1"]), "conf/")
+
+
+def test_short_walk_moves_forward_and_stops(setup):
+    env, ctl = _reset(setup)
+    x0 = float(env.data.qpos[0])
+    _run(setup, 4.0, lambda t: (0.25, 0.0, 0.0, WALK_HEIGHT) if t < 1.5 else (0.0, 0.0, 0.0, WALK_HEIGHT))
+    assert not ctl.status.fell, ctl.status.fall_reason
+    assert ctl.status.mode == "standing"  # the stop completed
+    assert float(env.data.qpos[0]) - x0 > 0.2
+    assert abs(float(env.data.qpos[1])) < 0.05
+
+
+def test_stand_holds(setup):
+    env, ctl = _reset(setup)
+    xy0 = env.data.qpos[:2].copy()
+    _run(setup, 2.0, lambda t: (0.0, 0.0, 0.0, WALK_HEIGHT))
+    assert not ctl.status.fell and ctl.status.mode == "standing"
+    assert np.linalg.norm(env.data.qpos[:2] - xy0) < 0.05
+    assert float(env.data.qpos[2]) == pytest.approx(WALK_HEIGHT, abs=0.02)
+
+
+def test_squat_lowers_the_pelvis(setup):
+    env, ctl = _reset(setup)
+    _run(setup, 2.5, lambda t: (0.0, 0.0, 0.0, 0.55))
+    assert not ctl.status.fell
+    assert float(env.data.qpos[2]) < 0.58
+
+
+def test_fall_is_detected_and_reported(setup):
+    env, ctl = _reset(setup)
+    _run(setup, 2.0, lambda t: (0.0, 0.0, 0.0, WALK_HEIGHT), push=lambda t: (0.0, 800.0, 0.0))
+    st = ctl.status
+    assert st.fell and st.mode == "fallen"
+    assert st.fall_reason and ("floor" in st.fall_reason or "pelvis" in st.fall_reason)
+    assert st.fell_at is not None and st.fell_at < 2.0
+    assert not np.any(ctl.step(env, np.zeros(4), setup[3]))  # limp once fallen

@@ -1,0 +1,70 @@
+from pathlib import Path
+
+import numpy as np
+import torch
+from hoi_synth import piecewise_linear, tiny_generator
+
+from pipeline.hoi.config import TrainConfig
+from pipeline.hoi.dataset import make_batch
+from pipeline.hoi.dit.configuration_dit import SamplingConfig
+from pipeline.hoi.generator import HoiGenerator, query_from_keys
+from pipeline.hoi.masks import condition_mask
+from pipeline.hoi.training import load_checkpoint, train
+from pipeline.hoi.windows import Window
+
+torch.set_num_threads(1)
+
+
+def _cfg(steps: int) -> TrainConfig:
+    return TrainConfig(steps, 8, 2e-3, 0.0, 1.0, 10, 20, True)
+
+
+def test_loss_falls_on_tiny_overfit_set(tmp_path: Path):
+    gen, samples, _ = tiny_generator([piecewise_linear([10, 25, 40], seed=s) for s in range(2)])
+    rng = np.random.default_rng(0)
+    batch = make_batch(samples[:8], gen.contexts, gen.normalizer, rng)
+    g = torch.Generator().manual_seed(0)
+    before = np.mean([gen.diffusion.loss(gen.model, batch, g).item() for _ in range(5)])
+    result = train(gen, samples, _cfg(150), tmp_path / "ck.pt", tmp_path / "live", 0, "fp")
+    g = torch.Generator().manual_seed(0)
+    after = np.mean([gen.diffusion.loss(gen.model, batch, g).item() for _ in range(5)])
+    assert after < 0.6 * before, (before, after)
+    assert (tmp_path / "live" / "plots" / "metrics" / "train" / "loss.tsv").exists()
+    assert result.steps == 150 and load_checkpoint(tmp_path / "ck.pt")["step"] == 150
+
+
+def test_resume_continues_exactly(tmp_path: Path):
+    seqs = [piecewise_linear([12, 30], seed=3)]
+    gen_a, samples, _ = tiny_generator(seqs)
+    full = train(gen_a, samples, _cfg(40), tmp_path / "a.pt", None, 0, "fp")
+    gen_b, _, _ = tiny_generator(seqs)
+    train(gen_b, samples, _cfg(20), tmp_path / "b.pt", None, 0, "fp")
+    gen_c, _, _ = tiny_generator(seqs, seed=99)  # different init: must be replaced by the checkpoint
+    resumed = train(gen_c, samples, _cfg(40), tmp_path / "b.pt", None, 0, "fp")
+    assert resumed.resumed_from == 20
+    assert resumed.losses[-1][1] == full.losses[-1][1]
+
+
+def test_masks_respected_in_samples_ddpm_and_ddim():
+    seqs = [piecewise_linear([10, 25, 40], n=81, seed=1)]
+    gen, _, keys = tiny_generator(seqs)  # untrained: the in-filling alone must hold the condition
+    query = query_from_keys(keys[0], "toy", "lift the box", gen.window.waypoint_every)
+    for sampler in ("ddpm", "ddim"):
+        out = gen.generate_keys(query, SamplingConfig(sampler, 4, 50.0), seed=0)
+        assert len(out) == len(keys[0])
+        np.testing.assert_allclose(out.features()[0], keys[0].features()[0], atol=1e-5)
+        for g, xy in query.waypoints.items():
+            np.testing.assert_allclose(out.obj_pos[g, :2], xy, atol=1e-4)
+        np.testing.assert_allclose(out.obj_pos[-1], query.target, atol=1e-4)
+
+
+def test_condition_mask_layout_and_checkpoint_round_trip(tmp_path: Path):
+    gen, _, keys = tiny_generator([piecewise_linear([20])])
+    lay = keys[0].layout
+    mask = condition_mask(Window(start=6, prefix=2, is_last=True), 8, lay, 3)
+    assert mask[:2].all() and mask[-1, 1 + lay.slices["obj_pos"].start : 1 + lay.slices["obj_pos"].stop].all()
+    xy = 1 + lay.slices["obj_pos"].start
+    assert mask[3, xy] == 1 and mask[3].sum() == 2  # key 9 is a waypoint (every 3rd)
+    clone = HoiGenerator.from_state(gen.state())
+    for a, b in zip(clone.model.state_dict().values(), gen.model.state_dict().values(), strict=True):
+        assert torch.equal(a, b)

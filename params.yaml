@@ -466,6 +466,11 @@ control:
       max_offset:
       - 0.12
       - 0.1
+      min_feet_width: 0.16
+      min_time_left: 0.05
+      dcm_feedback: true
+      dcm_gain: 4.0
+      cop_margin: 0.01
     fall:
       min_pelvis_height: 0.3
       foot_bodies:

@@ -1,8 +1,8 @@
 """Sphere collision model vs MuJoCo's own contact detection, and batched check throughput.
 
-Random configurations per task: joint angles uniform within limits (half of them) or the home
-pose plus Gaussian noise (the other half), the base 0.2-1.2 m from a random task entity facing
-it (+-60 deg), its height from a squat to standing, tilted up to 10 deg, on several task layouts
+Random configurations per task: joint angles uniform within limits (a fifth of them) or the
+home pose plus Gaussian noise (0.15 rad, the rest); the base 0.3-1.2 m from a random task
+entity, facing it +-60 deg, 5 cm below to 3 cm above standing height, tilted up to 5 deg; on several task layouts
 (``SimEnv.reset(seed)``). Ground truth: ``mj_collision`` on the same configuration, any contact
 involving the robot except those the checker allows (soles on the floor). A false negative is a
 MuJoCo contact the spheres miss; a false positive a sphere overlap without a MuJoCo contact
@@ -39,6 +39,8 @@ from pipeline.sim.env import SimEnv  # noqa: E402
 from pipeline.sim.scene import build_scene  # noqa: E402
 
 LAYOUTS = 4  # task layouts (reset seeds) per task
+UNIFORM_SHARE = 0.2  # configurations with joints uniform in their limits (mostly self-colliding)
+JOINT_SIGMA = 0.15  # rad, noise about the home pose for the others
 REPEATS = 3  # throughput: best of
 
 
@@ -50,19 +52,19 @@ def sample_configs(scene, env, rng: np.random.Generator, n: int) -> np.ndarray:
     q = np.tile(env.data.qpos, (n, 1))
     home = scene.home_qpos[r.qpos_adr]
     uniform = rng.uniform(lo, hi, size=(n, len(jids)))
-    noisy = np.clip(home + rng.normal(0.0, 0.4, size=(n, len(jids))), lo, hi)
-    q[:, r.qpos_adr] = np.where(rng.random(n)[:, None] < 0.5, uniform, noisy)
+    noisy = np.clip(home + rng.normal(0.0, JOINT_SIGMA, size=(n, len(jids))), lo, hi)
+    q[:, r.qpos_adr] = np.where(rng.random(n)[:, None] < UNIFORM_SHARE, uniform, noisy)
     targets = np.array([env.data.xpos[e.body_id] for e in scene.entities.values()])
     centre = targets[rng.integers(len(targets), size=n)]
     heading = rng.uniform(-math.pi, math.pi, n)
-    dist = rng.uniform(0.2, 1.2, n)
+    dist = rng.uniform(0.3, 1.2, n)
     a = r.base_qpos_adr
     q[:, a] = centre[:, 0] - dist * np.cos(heading)
     q[:, a + 1] = centre[:, 1] - dist * np.sin(heading)
-    q[:, a + 2] = r.stand_base_z + rng.uniform(-0.3, 0.05, n)
+    q[:, a + 2] = r.stand_base_z + rng.uniform(-0.05, 0.03, n)
     yaw = heading + rng.uniform(-math.pi / 3, math.pi / 3, n)
     tilt_axis = rng.uniform(-math.pi, math.pi, n)
-    tilt = rng.uniform(0.0, math.radians(10.0), n)
+    tilt = rng.uniform(0.0, math.radians(5.0), n)
     # yaw about z, then a tilt about a horizontal axis: q = q_tilt * q_yaw
     qy = np.stack([np.cos(yaw / 2), 0 * yaw, 0 * yaw, np.sin(yaw / 2)], axis=1)
     qt = np.stack(
@@ -138,7 +140,7 @@ def throughput(checker, qpos: np.ndarray) -> dict:
     c = checker.sphere_centres(block)
     t_centres = time.perf_counter() - t0
     t0 = time.perf_counter()
-    checker.self_pairs.distances(c)
+    checker.self_pairs.distances(c, checker.clusters.centres(c))
     t_self = time.perf_counter() - t0
     t0 = time.perf_counter()
     checker.check(block)

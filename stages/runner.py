@@ -35,6 +35,14 @@ HYDRA_FLAGS = (
 )
 
 
+def stage_params(cfg: RootConfig, keys: tuple[str, ...]) -> dict:
+    """The part of the config a stage reads (its dvc.yaml ``params``), for artifact metadata."""
+    from omegaconf import OmegaConf
+
+    full = OmegaConf.to_container(OmegaConf.structured(cfg))
+    return {k: full[k] for k in keys}
+
+
 def fail(message: str) -> None:
     print(f"error: {message}", file=sys.stderr)
     sys.exit(2)

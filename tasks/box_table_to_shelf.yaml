@@ -7,12 +7,12 @@
 # no object randomization; robot at x 0.73, y U[-0.06, 0.06], yaw 0, arms raised (shoulder
 # roll +-0.15, elbows -0.35); success = IsStatic(box) AND IsUpright(box, 0.95) AND box in
 # contact with shelf_board_1. (The published data-gen place subtask names shelf_board_3.)
-# Chosen (not published): lab table 0.6 (world x) x 1.0 m, top at 0.74 m; the rack is the
+# Chosen (not published): lab table 0.6 (world x) x 1.0 m, top at 0.72 m; the rack is the
 # scale-1 rack of pick_drill_from_holder (0.45 x 0.90 x 1.70 m, boards at 0.10, 0.75, 1.20,
 # 1.65 m) scaled by 0.8: 0.36 x 0.72 x 1.36 m, boards (top surfaces) at 0.08, 0.60, 0.96,
-# 1.32 m, open on all sides; box 0.24 x 0.28 x 0.14 m with two 8 cm side handles (0.32 m
-# over the handles, between the palms), 1.0 kg, origin at its centre. The box is 0.14 m tall
-# so the raised hands start 3 cm above it.
+# 1.32 m, open on all sides; box 0.24 x 0.28 x 0.12 m with two 8 cm side handles (0.32 m
+# over the handles, between the palms), 1.0 kg, origin at its centre. The box is 0.12 m tall
+# so the raised hands (which sag about 3 cm under joint PD) stay 4 cm above it.
 # Differences: the boards are the rack's own geoms (board_0..3, board_1 at 0.60 m, the
 # published level is not known) instead of separate invisible boards 1.5 cm below the spawn
 # sites; rubber palms instead of Dex3 hands.
@@ -36,13 +36,13 @@ fixtures:
     placement: {pos: [1.22, 0.0, 0.0], yaw_deg: 90.0}
     friction: [1.0, 0.005, 0.0001]
     geoms:
-      - {name: top, type: box, size: [0.5, 0.3, 0.02], pos: [0.0, 0.0, 0.72], rgba: [0.85, 0.85, 0.82, 1]}
-      - {name: leg_fl, type: box, size: [0.025, 0.025, 0.36], pos: [0.46, 0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
-      - {name: leg_fr, type: box, size: [0.025, 0.025, 0.36], pos: [0.46, -0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
-      - {name: leg_bl, type: box, size: [0.025, 0.025, 0.36], pos: [-0.46, 0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
-      - {name: leg_br, type: box, size: [0.025, 0.025, 0.36], pos: [-0.46, -0.26, 0.36], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: top, type: box, size: [0.5, 0.3, 0.02], pos: [0.0, 0.0, 0.70], rgba: [0.85, 0.85, 0.82, 1]}
+      - {name: leg_fl, type: box, size: [0.025, 0.025, 0.35], pos: [0.46, 0.26, 0.35], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: leg_fr, type: box, size: [0.025, 0.025, 0.35], pos: [0.46, -0.26, 0.35], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: leg_bl, type: box, size: [0.025, 0.025, 0.35], pos: [-0.46, 0.26, 0.35], rgba: [0.4, 0.4, 0.42, 1]}
+      - {name: leg_br, type: box, size: [0.025, 0.025, 0.35], pos: [-0.46, -0.26, 0.35], rgba: [0.4, 0.4, 0.42, 1]}
     sites:
-      - {name: top, pos: [0.0, 0.0, 0.74]}
+      - {name: top, pos: [0.0, 0.0, 0.72]}
   - name: shelf
     placement: {pos: [0.55, -0.83, 0.0], yaw_deg: 90.0}
     friction: [1.0, 0.005, 0.0001]
@@ -64,15 +64,15 @@ objects:
   - name: box
     # Table corner (-0.371296, 0.581634) + (0.23, -0.56): table + (-0.1413, 0.0216), i.e. world
     # (1.0787, 0.0216); bottom 0.5 mm above the top.
-    placement: {relative_to: lab_table/top, pos: [-0.1413, 0.0216, 0.0705], yaw_deg: 180.0}
+    placement: {relative_to: lab_table/top, pos: [-0.1413, 0.0216, 0.0605], yaw_deg: 180.0}
     mass: 1.0
     friction: [1.0, 0.005, 0.0001]
     geoms:
-      - {name: body, type: box, size: [0.12, 0.14, 0.07], rgba: [0.3, 0.45, 0.7, 1]}
-      - {name: handle_l, type: box, size: [0.04, 0.01, 0.012], pos: [0.0, 0.15, 0.02], rgba: [0.15, 0.15, 0.15, 1]}
-      - {name: handle_r, type: box, size: [0.04, 0.01, 0.012], pos: [0.0, -0.15, 0.02], rgba: [0.15, 0.15, 0.15, 1]}
+      - {name: body, type: box, size: [0.12, 0.14, 0.06], rgba: [0.3, 0.45, 0.7, 1]}
+      - {name: handle_l, type: box, size: [0.04, 0.01, 0.012], pos: [0.0, 0.15, 0.015], rgba: [0.15, 0.15, 0.15, 1]}
+      - {name: handle_r, type: box, size: [0.04, 0.01, 0.012], pos: [0.0, -0.15, 0.015], rgba: [0.15, 0.15, 0.15, 1]}
     sites:
-      - {name: bottom, pos: [0.0, 0.0, -0.07]}
+      - {name: bottom, pos: [0.0, 0.0, -0.06]}
 skills:
   - name: pick_box
     end_effectors: [left_palm, right_palm]
@@ -92,15 +92,15 @@ success:
 examples:
   - name: on_board_1
     success: true
-    objects: {box: {pos: [0.55, -0.83, 0.669], yaw_deg: 90.0}}
+    objects: {box: {pos: [0.55, -0.83, 0.659], yaw_deg: 90.0}}
   - name: on_table
     success: false
   - name: on_board_2
     success: false
-    objects: {box: {pos: [0.55, -0.83, 1.029], yaw_deg: 90.0}}
+    objects: {box: {pos: [0.55, -0.83, 1.019], yaw_deg: 90.0}}
   - name: on_board_1_still_moving
     success: false
-    objects: {box: {pos: [0.55, -0.83, 0.669], yaw_deg: 90.0, lin_vel: [0.0, 0.05, 0.0]}}
+    objects: {box: {pos: [0.55, -0.83, 0.659], yaw_deg: 90.0, lin_vel: [0.0, 0.05, 0.0]}}
   - name: on_board_1_tilted_20_deg  # cos 20 = 0.94 < 0.95
     success: false
-    objects: {box: {pos: [0.55, -0.83, 0.669], euler_deg: [20.0, 0.0, 90.0]}}
+    objects: {box: {pos: [0.55, -0.83, 0.659], euler_deg: [20.0, 0.0, 90.0]}}

@@ -4,7 +4,8 @@ For each declared skill (in DAG order), on its end-effectors and reference objec
 contact onset is the first frame after the end-effectors' previous skill where every
 end-effector is within ``contact_dist`` of the object; release is the last frame of that
 contact (a gap shorter than ``min_gap`` frames does not end it); approach starts when the
-end-effector last left rest (speed above ``rest_speed``) before the onset, not earlier than
+end-effector last left rest relative to the pelvis (speed above ``rest_speed``: walking carries
+the hands but is not an approach) before the onset, not earlier than
 the end of its previous skill. The task's declared labels are never read.
 """
 
@@ -108,7 +109,8 @@ def segment_skills(
         release = onset + int(off[0]) - 1 if len(off) else len(mask) - 1
         approaches = []
         for e in skill.end_effectors:
-            speed = np.linalg.norm(np.diff(tl.ee_pos[e], axis=0, prepend=tl.ee_pos[e][:1]), axis=1) / dt
+            # Arm motion, relative to the pelvis: walking carries the hands without approaching.
+            speed = np.linalg.norm(np.diff(tl.ee_body[e], axis=0, prepend=tl.ee_body[e][:1]), axis=1) / dt
             last_rest = _last_rest_end(speed[start : onset + 1] < p.rest_speed, p.min_rest)
             # The approach starts at the first moving frame after the last rest before onset.
             approaches.append(start + last_rest + 1 if last_rest is not None else start)

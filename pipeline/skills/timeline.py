@@ -22,6 +22,7 @@ class Timeline:
     t: np.ndarray  # [N] s
     ee_pos: dict[str, np.ndarray]  # palm site -> [N, 3]
     ee_rot: dict[str, np.ndarray]  # palm site -> [N, 3, 3]
+    ee_body: dict[str, np.ndarray]  # palm site -> [N, 3] position in the pelvis frame
     obj_pos: dict[str, np.ndarray]  # body -> [N, 3]
     obj_rot: dict[str, np.ndarray]  # body -> [N, 3, 3]
     hand_dist: dict[tuple[str, str], np.ndarray]  # (palm site, body) -> [N] min signed distance
@@ -77,6 +78,7 @@ def build_timeline(
     for name, pose in episode.meta.extra.get("layout", {}).items():
         apply_entity_pose(scene, data.qpos, name, PlanarPose(np.asarray(pose["pos"]), float(pose["yaw"])))
     n = len(stream.t)
+    base = scene.robot.base_body
     sites = {e: mujoco.mj_name2id(model, KIND.mjOBJ_SITE, e) for e in ees}
     bodies = {o: mujoco.mj_name2id(model, KIND.mjOBJ_BODY, o) for o in [*objects, *fixtures]}
     hands = {e: hand_geoms(model, e) for e in ees}
@@ -84,6 +86,7 @@ def build_timeline(
     tl = Timeline(
         t=stream.t.copy(),
         ee_pos={e: np.zeros((n, 3)) for e in ees}, ee_rot={e: np.zeros((n, 3, 3)) for e in ees},
+        ee_body={e: np.zeros((n, 3)) for e in ees},
         obj_pos={o: np.zeros((n, 3)) for o in objects}, obj_rot={o: np.zeros((n, 3, 3)) for o in objects},
         hand_dist={(e, o): np.zeros(n) for e in ees for o in objects},
         fixture_dist={(o, f): np.zeros(n) for o in objects for f in fixtures if o != f},
@@ -92,9 +95,11 @@ def build_timeline(
         for k in range(n):
             data.qpos[:] = stream.data[k]
             mujoco.mj_kinematics(model, data)
+            pelvis_p, pelvis_r = data.xpos[base], data.xmat[base].reshape(3, 3)
             for e, s in sites.items():
                 tl.ee_pos[e][k] = data.site_xpos[s]
                 tl.ee_rot[e][k] = data.site_xmat[s].reshape(3, 3)
+                tl.ee_body[e][k] = pelvis_r.T @ (data.site_xpos[s] - pelvis_p)
             for o in objects:
                 tl.obj_pos[o][k] = data.xpos[bodies[o]]
                 tl.obj_rot[o][k] = data.xmat[bodies[o]].reshape(3, 3)

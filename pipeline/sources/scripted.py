@@ -41,7 +41,9 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
     for i, step in enumerate(steps):
         given = [k for k in KINDS if getattr(step, k) is not None]
         if len(given) != 1:
-            raise ConfigError(f"{where}: demo.steps[{i}]: give exactly one of {', '.join(KINDS)} (got {given})")
+            raise ConfigError(
+                f"{where}: demo.steps[{i}]: give exactly one of {', '.join(KINDS)} (got {given})"
+            )
         obj = getattr(getattr(step, given[0]), "object", None)
         if obj is not None and obj not in entities:
             raise ConfigError(f"{where}: demo.steps[{i}].{given[0]}.object: unknown entity '{obj}'")
@@ -84,8 +86,9 @@ def run_demo(env: SimEnv, cfg, path, cfg_dict: dict, seed: int | None) -> DemoRe
     if not task.demo.steps:
         raise ConfigError(f"{where}: demo.steps: the task declares no scripted demonstration")
     env.reset(seed)
-    meta = episode_meta(env, cfg_dict, -1 if seed is None else seed,
-                        extra={"stage": "source_demo", "source": "scripted"})
+    meta = episode_meta(
+        env, cfg_dict, -1 if seed is None else seed, extra={"stage": "source_demo", "source": "scripted"}
+    )
     with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
         return _execute(env, cfg, writer)
 
@@ -107,7 +110,10 @@ def _execute(env: SimEnv, cfg, writer: EpisodeWriter) -> DemoResult:
                        "start_frame": start, "end_frame": max(start, rec.frames - 1),
                        "status": result.status, "details": result.details})  # fmt: skip
         if not result.ok:
-            status, reason = result.status, f"demo.steps[{i}] ({step.label or phases[-1]['kind']}): {result.reason}"
+            status, reason = (
+                result.status,
+                f"demo.steps[{i}] ({step.label or phases[-1]['kind']}): {result.reason}",
+            )
             break
         if env.time - t0 > task.demo.timeout_s:
             status, reason = "timeout", f"script longer than demo.timeout_s = {task.demo.timeout_s}"

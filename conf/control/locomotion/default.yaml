@@ -39,6 +39,7 @@ push_recovery:
   enabled: true
   gain: 1.0
   deadband: 0.04
+  step_deadband: 0.02
   max_offset: [0.12, 0.10]
   min_feet_width: 0.16
   min_time_left: 0.05

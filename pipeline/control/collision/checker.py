@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 
 from pipeline.control.collision.cache import ArrayCache, digest
+from pipeline.control.collision.clusters import Clusters
 from pipeline.control.collision.config import CollisionConfig
 from pipeline.control.collision.grid import DistanceGrid
 from pipeline.control.collision.kinematics import BatchKinematics
@@ -29,6 +30,7 @@ from pipeline.control.collision.pairs import body_pair_filtered, geoms_compatibl
 from pipeline.control.collision.path import PathResult, first_collision, interpolate, quaternion_slices
 from pipeline.control.collision.result import CollisionResult
 from pipeline.control.collision.selfcheck import SelfPairs
+from pipeline.control.collision.worldcheck import WorldCheck
 
 CHUNK = 4096  # configurations per block (bounds the (B, spheres, 3) temporaries)
 
@@ -64,7 +66,9 @@ class CollisionChecker:
         self._build_world()
         extra = {frozenset(self._body_id(n) for n in pair) for pair in cfg.self_exclude}
         pairs = self_pairs(model, sorted(set(rs.body.tolist())), extra) if cfg.self_collision else []
-        self.self_pairs = SelfPairs(model, rs, pairs)
+        self.clusters = Clusters(rs)
+        self.self_pairs = SelfPairs(model, rs, self.clusters, pairs)
+        self.world = WorldCheck(self.grids, self.spheres.planes, self.clusters)
         self._quats = quaternion_slices(model)
         self.reset_contacts()
         self.set_world(data)
@@ -180,37 +184,16 @@ class CollisionChecker:
         return out
 
     def _check_block(self, qpos: np.ndarray):
-        batch = len(qpos)
         c = self.sphere_centres(qpos)
+        centre = self.clusters.centres(c)
         rs = self.spheres.robot
         radius = np.maximum(rs.radii[:, None] - self.shrinkage, 0.0).astype(np.float32)  # (S, targets)
-        best = np.full(batch, np.inf, dtype=np.float32)
-        best_sphere = np.full(batch, -1)
-        best_other = np.full(batch, -1)
-        rows = np.arange(batch)
-
-        def take(d: np.ndarray, cols: np.ndarray, other: np.ndarray | int) -> None:  # d: (B, len(cols))
-            s = np.argmin(d, axis=1)
-            v = d[rows, s]
-            better = v < best
-            best[better], best_sphere[better] = v[better], cols[s[better]]
-            best_other[better] = other if np.isscalar(other) else other[rows, s][better]
-
-        nw = len(self.world_bodies)
-        for t, (grid, (p, mat)) in enumerate(zip(self.grids, self.world_pose, strict=True)):
-            cols = np.flatnonzero(~self.allowed[:, t])
-            if len(cols):
-                local = ((c[:, cols] - p.astype(np.float32)) @ mat.astype(np.float32)).reshape(-1, 3)
-                f, label = grid.query(local)
-                take(f.reshape(batch, -1) - radius[cols, t], cols, label.reshape(batch, -1))
-        for i, (p, normal) in enumerate(self.plane_pose):
-            cols = np.flatnonzero(~self.allowed[:, nw + i])
-            if len(cols):
-                d = (c[:, cols] - p.astype(np.float32)) @ normal.astype(np.float32) - radius[cols, nw + i]
-                take(d, cols, self.spheres.planes[i])
-        self_d, self_s, self_o = self.self_pairs.distances(c)
+        best, sphere, other = self.world.distances(
+            c, centre, radius, self.allowed, self.world_pose, self.plane_pose
+        )
+        self_d, self_s, self_o = self.self_pairs.distances(c, centre)
         better = self_d < best
-        best[better], best_sphere[better] = self_d[better], self_s[better]
-        best_other[better] = self.model.ngeom + rs.body[self_o[better]]
-        body = np.where(best_sphere >= 0, rs.body[np.maximum(best_sphere, 0)], -1)
-        return np.minimum(best, self.pad), body, best_other
+        best[better], sphere[better] = self_d[better], self_s[better]
+        other[better] = self.model.ngeom + rs.body[self_o[better]]
+        body = np.where(sphere >= 0, rs.body[np.maximum(sphere, 0)], -1)
+        return np.minimum(best, self.pad), body, other

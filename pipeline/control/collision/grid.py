@@ -62,6 +62,16 @@ class DistanceGrid:
     def from_arrays(cls, a: dict[str, np.ndarray]):
         return cls(a["origin"], float(a["resolution"]), a["values"], a["labels"], float(a["pad"]))
 
+    def nearest(self, points: np.ndarray) -> np.ndarray:
+        """Value at the nearest grid point (``pad`` outside): a lower bound on ``f`` once
+        ``resolution * sqrt(3) / 2`` is subtracted (``f`` is 1-Lipschitz)."""
+        i = np.rint((points - self.origin) / self.resolution).astype(np.intp)
+        shape = np.array(self.values.shape)
+        inside = np.all((i >= 0) & (i < shape), axis=1)
+        out = np.full(len(points), self.pad, dtype=np.float32)
+        out[inside] = self.values.ravel()[i[inside] @ np.array([shape[1] * shape[2], shape[2], 1])]
+        return out
+
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Interpolated distance and nearest geom id (-1: far) at body-frame ``points`` (M, 3)."""
         u = (points - self.origin) / self.resolution

@@ -1,11 +1,9 @@
-"""Robot self-collision: sphere pairs of the body pairs MuJoCo tests, with a cluster broad phase.
+"""Robot self-collision: sphere pairs of the body pairs MuJoCo tests, with a two-level broad phase.
 
-Each body has a bounding sphere, and its spheres are split into clusters of at most ``GROUP``
-spheres (median splits along the longest axis), each with a bounding sphere about the mean of
-its members' centres (a rigid motion keeps means, so bounding centres are computed from the
-world centres directly). Near body pairs test their cluster pairs, and only cluster pairs whose
-bounding spheres overlap test their ``GROUP x GROUP`` sphere pairs. A flat foot sole of 60 spheres then
-costs a few cluster tests against the shin, not 60 x 9 sphere tests.
+Body bounding spheres first; near body pairs then test their cluster pairs (``clusters``), and
+only cluster pairs whose bounding spheres overlap test their ``GROUP x GROUP`` sphere pairs. A
+flat foot sole of 60 spheres then costs a few cluster tests against the shin, not 60 x 9
+sphere tests.
 """
 
 from __future__ import annotations
@@ -13,53 +11,34 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from pipeline.control.collision.clusters import GROUP, Clusters
 from pipeline.control.collision.model import SphereSet
 from pipeline.control.collision.pairs import geoms_compatible
 
-GROUP = 4
-
-
-def _split(idx: np.ndarray, centres: np.ndarray) -> list[np.ndarray]:
-    if len(idx) <= GROUP:
-        return [idx]
-    pts = centres[idx]
-    axis = int(np.argmax(np.ptp(pts, axis=0)))
-    order = idx[np.argsort(pts[:, axis], kind="stable")]
-    half = len(order) // 2
-    return _split(order[:half], centres) + _split(order[half:], centres)
-
 
 class SelfPairs:
-    def __init__(self, model: mujoco.MjModel, spheres: SphereSet, body_pairs: list[tuple[int, int]]):
-        clusters: dict[int, list[int]] = {}
-        members = []
-        for b in np.unique(spheres.body):
-            clusters[int(b)] = []
-            for group in _split(np.flatnonzero(spheres.body == b), spheres.centres):
-                clusters[int(b)].append(len(members))
-                members.append(np.resize(group, GROUP))  # pad by repeating: same minimum
-        self.members = np.array(members, dtype=np.intp)  # (K, GROUP) sphere ids
-        mean = spheres.centres[self.members].mean(axis=1)
-        dist = np.linalg.norm(spheres.centres[self.members] - mean[:, None], axis=2)
-        self.bound = (dist + spheres.radii[self.members]).max(axis=1).astype(np.float32)
-        self.radii = spheres.radii.astype(np.float32)
-        # Body-level bounding spheres first, then the cluster pairs of each near body pair.
-        self.bodies = sorted(clusters)
+    def __init__(
+        self, model: mujoco.MjModel, spheres: SphereSet, clusters: Clusters, body_pairs: list[tuple[int, int]]
+    ):
+        self.clusters = clusters
+        self.members, self.bound = clusters.members, clusters.bound
+        radii = spheres.radii.astype(np.float32)
+        self.bodies = sorted(clusters.of_body)
         slot = {b: i for i, b in enumerate(self.bodies)}
-        self.body_members = [np.flatnonzero(spheres.body == b) for b in self.bodies]
-        body_mean = np.array([spheres.centres[m].mean(axis=0) for m in self.body_members])
-        self.body_bound = np.array(
-            [
-                np.max(np.linalg.norm(spheres.centres[m] - body_mean[i], axis=1) + spheres.radii[m])
-                for i, m in enumerate(self.body_members)
-            ],
-            dtype=np.float32,
-        )
+        # A body's bounding centre: the mean of its cluster centres (rigid-invariant too).
+        self.body_clusters = [np.array(clusters.of_body[b]) for b in self.bodies]
+        cluster_mean = spheres.centres[self.members].mean(axis=1)
+        self.body_bound = np.zeros(len(self.bodies), dtype=np.float32)
+        for i, b in enumerate(self.bodies):
+            own = spheres.body == b
+            mean = cluster_mean[self.body_clusters[i]].mean(axis=0)
+            far = np.linalg.norm(spheres.centres[own] - mean, axis=1) + spheres.radii[own]
+            self.body_bound[i] = far.max()
         ca, cb, start = [], [], []
         for a, b in body_pairs:
             start.append(len(ca))
-            for i in clusters[a]:
-                for j in clusters[b]:
+            for i in clusters.of_body[a]:
+                for j in clusters.of_body[b]:
                     ca.append(i)
                     cb.append(j)
         self.pa = np.array([slot[a] for a, _ in body_pairs], dtype=np.intp)
@@ -69,33 +48,34 @@ class SelfPairs:
         self.ca, self.cb = np.array(ca, dtype=np.intp), np.array(cb, dtype=np.intp)
         ga, gb = spheres.geom[self.members[self.ca]], spheres.geom[self.members[self.cb]]
         ok = geoms_compatible(model, ga[:, :, None], gb[:, None, :])  # (P, GROUP, GROUP)
-        self.rsum = (
-            self.radii[self.members[self.ca]][:, :, None] + self.radii[self.members[self.cb]][:, None, :]
-        )
-        self.rsum = np.where(ok, self.rsum, -np.inf).astype(np.float32)  # incompatible: never touch
+        rsum = radii[self.members[self.ca]][:, :, None] + radii[self.members[self.cb]][:, None, :]
+        self.rsum = np.where(ok, rsum, -np.inf).astype(np.float32)  # incompatible: never touch
 
-    def distances(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def distances(self, c: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Least self-pair distance per configuration (inf when no bounding spheres overlap) and
-        its two sphere ids; ``c`` is (B, S, 3) world centres."""
+        its two sphere ids; ``c`` is (B, S, 3) world centres, ``centre`` the cluster centres."""
         batch = len(c)
         best = np.full(batch, np.inf, dtype=np.float32)
         s1 = np.full(batch, -1)
         s2 = np.full(batch, -1)
         if not len(self.ca):
             return best, s1, s2
-        body_centre = np.stack([c[:, m].mean(axis=1) for m in self.body_members], axis=1)  # (B, nb, 3)
-        gap = np.linalg.norm(body_centre[:, self.pa] - body_centre[:, self.pb], axis=2)
-        cfg, bp = np.nonzero(gap < self.body_bound[self.pa] + self.body_bound[self.pb])
-        # Expand each near (configuration, body pair) into its cluster pairs.
+        body_centre = np.stack([centre[:, k].mean(axis=1) for k in self.body_clusters], axis=1)
+        gap = body_centre[:, self.pa] - body_centre[:, self.pb]
+        reach = self.body_bound[self.pa] + self.body_bound[self.pb]
+        cfg, bp = np.nonzero(np.einsum("bpk,bpk->bp", gap, gap) < reach * reach)
+        # Expand each near (configuration, body pair) into its cluster pairs; a pair of
+        # one-cluster bodies has nothing to gain from a cluster test.
         n = self.count[bp]
         cfg = np.repeat(cfg, n)
         pair = np.repeat(self.start[bp] - np.cumsum(n) + n, n) + np.arange(int(n.sum()))
-        centre = c[:, self.members].mean(axis=2)  # (B, clusters, 3)
-        near = (
-            np.linalg.norm(centre[cfg, self.ca[pair]] - centre[cfg, self.cb[pair]], axis=1)
-            < self.bound[self.ca[pair]] + self.bound[self.cb[pair]]
-        )
-        cfg, pair = cfg[near], pair[near]
+        test = np.flatnonzero(self.count[bp].repeat(n) > 1)
+        ca, cb = self.ca[pair[test]], self.cb[pair[test]]
+        gap = centre[cfg[test], ca] - centre[cfg[test], cb]
+        reach = self.bound[ca] + self.bound[cb]
+        keep = np.ones(len(cfg), dtype=bool)
+        keep[test] = np.einsum("nk,nk->n", gap, gap) < reach * reach
+        cfg, pair = cfg[keep], pair[keep]
         if not len(cfg):
             return best, s1, s2
         ia, ib = self.members[self.ca[pair]], self.members[self.cb[pair]]  # (N, GROUP)

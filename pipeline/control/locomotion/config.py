@@ -74,7 +74,8 @@ class PushRecoveryConfig:
 
     enabled: bool = MISSING
     gain: float = MISSING  # next footstep offset per metre of DCM error predicted at touchdown
-    deadband: float = MISSING  # m, errors below this do not move the footstep
+    deadband: float = MISSING  # m, DCM errors below this do not move the footstep
+    step_deadband: float = MISSING  # m, smaller footstep corrections are not replanned
     max_offset: list[float] = MISSING  # m, [forward, lateral] bound on the offset
     min_feet_width: float = MISSING  # m, the landing foot never comes laterally closer
     min_time_left: float = MISSING  # s, no footstep change this close to touchdown

@@ -229,17 +229,22 @@ class LocomotionController:
         if not pr.enabled or self.gait.stopping or traj.support_is_both(t):
             return None, None
         w = self.gait.omega
-        phase = traj.get_part_t_start(t)
+        t_end = float(traj.get_part_t_end(t))
+        # a replan restarts the trajectory's parts at the replan time: the support is known
+        # by its side and its end instead
+        phase = (str(traj.support_side(t)), round(t_end, 3))
         if phase != self._adapted_phase:
             self._adapted_phase, self._compensated = phase, np.zeros(2)
             self._phase_dcm_end = np.asarray(traj.get_part_end_dcm(t, w))
-        t_end = float(traj.get_part_t_end(t))
         tau = max(0.0, t_end - t)
-        p = np.asarray(traj.get_p_world_ZMP(t, w))[:2]
         xi = self._com[:2] + self._com_vel[:2] / w
+        error = np.linalg.norm(xi - np.asarray(traj.get_p_world_DCM(t, w)))
+        if tau < pr.min_time_left or (error < pr.deadband and not np.any(self._compensated)):
+            return None, None
+        p = np.asarray(traj.get_p_world_ZMP(t, w))[:2]
         total = pr.gain * ((p + (xi - p) * np.exp(w * tau)) - self._phase_dcm_end)
         increment = total - self._compensated
-        if tau < pr.min_time_left or np.linalg.norm(increment) < pr.deadband:
+        if np.linalg.norm(increment) < pr.step_deadband:
             return None, None
         # bound the offset in the stance foot's frame (forward, lateral), then back to the world
         stance = "left" if traj.support_side(t) == self._left else "right"
@@ -257,7 +262,7 @@ class LocomotionController:
         if lateral < pr.min_feet_width:
             local[1] += side * (pr.min_feet_width - lateral)
         offset = R.T @ local
-        if np.linalg.norm(offset) < 0.5 * pr.deadband:
+        if np.linalg.norm(offset) < pr.step_deadband:
             return None, None
         return offset, offset
 

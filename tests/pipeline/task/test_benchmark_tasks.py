@@ -3,6 +3,7 @@ predicate on the task's own constructed example states."""
 
 from __future__ import annotations
 
+import copy
 import math
 
 import mujoco
@@ -11,6 +12,7 @@ import pytest
 
 from pipeline.control.pd import JointPD
 from pipeline.control.stand import run_stand
+from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
 from pipeline.sim.layout import sample_layout
 from pipeline.sim.spatial import rotate_z
@@ -121,12 +123,44 @@ def test_reset_in_ranges_and_objects_rest(task, seed, scenes):
     objects = [scene.entities[o.name].body_id for o in t.objects]
     start_pos = env.data.xpos[objects].copy()
     start_z = env.data.xmat[objects].reshape(-1, 3, 3)[:, :, 2].copy()
-    result = run_stand(env, JointPD(scene, cfg.robot.stand_gains), SETTLE_S, 0.6, 15.0)
+    touched: set[str] = set()
+    pd = JointPD(scene, cfg.robot.stand_gains)
+    result = run_stand(
+        env, pd, SETTLE_S, 0.6, 15.0, on_state=lambda e: touched.update(_robot_touches_non_floor(e))
+    )
     assert np.isfinite(env.data.qpos).all() and np.isfinite(env.data.qvel).all()
     assert result.stood, result
+    assert not touched, f"the standing robot touches {sorted(touched)}"
     shift = np.linalg.norm(env.data.xpos[objects] - start_pos, axis=1)
     z_axes = env.data.xmat[objects].reshape(-1, 3, 3)[:, :, 2]
     tilt = np.degrees(np.arccos(np.clip(np.sum(z_axes * start_z, axis=1), -1.0, 1.0)))
     for o, s, a in zip(t.objects, shift, tilt, strict=True):
         assert s < MAX_SHIFT_M, f"{o.name} moved {s * 100:.1f} cm while resting"
         assert a < MAX_TILT_DEG, f"{o.name} tilted {a:.1f} deg while resting"
+
+
+def test_check_task_names_geoms_and_examples(scenes):
+    base = scenes("box_lift")[1].task
+    task = copy.deepcopy(base)
+    task.success.predicate = {"contact": {"a": "box", "b": "table/lid"}}
+    with pytest.raises(ConfigError, match="unknown entity, body or geom 'table/lid'"):
+        check_task(task, "tasks/box_lift.yaml")
+    task = copy.deepcopy(base)
+    task.success.predicate = {"contact": {"a": "box", "b": "table/top"}}  # a geom: fine
+    check_task(task, "tasks/box_lift.yaml")
+    task.examples[0].objects["table"] = task.examples[0].objects["box"]
+    with pytest.raises(ConfigError, match="unknown object 'table'"):
+        check_task(task, "tasks/box_lift.yaml")
+    task = copy.deepcopy(base)
+    task.examples[0].joints["lid_hinge"] = 0.1
+    with pytest.raises(ConfigError, match="unknown task joint 'lid_hinge'"):
+        check_task(task, "tasks/box_lift.yaml")
+
+
+def test_robot_start_joints_replace_home(scenes):
+    _, scene = scenes("box_table_to_shelf")
+    env = SimEnv(scene)
+    env.reset(None)
+    r = scene.robot
+    for name, value in scene.task.robot.joints.items():
+        assert env.data.qpos[r.qpos_adr[r.joint_names.index(name)]] == pytest.approx(value)

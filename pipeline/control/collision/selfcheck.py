@@ -71,7 +71,10 @@ class SelfPairs:
         pair = np.repeat(self.start[bp] - np.cumsum(n) + n, n) + np.arange(int(n.sum()))
         test = np.flatnonzero(self.count[bp].repeat(n) > 1)
         ca, cb = self.ca[pair[test]], self.cb[pair[test]]
-        gap = centre[cfg[test], ca] - centre[cfg[test], cb]
+        # Flat indices: numpy gathers one index array much faster than two.
+        flat_centre, nk = centre.reshape(-1, 3), centre.shape[1]
+        base = cfg[test] * nk
+        gap = flat_centre[base + ca] - flat_centre[base + cb]
         reach = self.bound[ca] + self.bound[cb]
         keep = np.ones(len(cfg), dtype=bool)
         keep[test] = np.einsum("nk,nk->n", gap, gap) < reach * reach
@@ -79,15 +82,13 @@ class SelfPairs:
         if not len(cfg):
             return best, s1, s2
         ia, ib = self.members[self.ca[pair]], self.members[self.cb[pair]]  # (N, GROUP)
-        pa, pb = c[cfg[:, None], ia], c[cfg[:, None], ib]  # (N, GROUP, 3)
-        sq = np.einsum("bsk,bsk->bs", c, c)
+        flat, ns = c.reshape(-1, 3), c.shape[1]
+        ja, jb = cfg[:, None] * ns + ia, cfg[:, None] * ns + ib
+        pa, pb = flat[ja], flat[jb]  # (N, GROUP, 3)
+        sq = np.einsum("nk,nk->n", flat, flat)
         # |a - b|^2 through one batched matmul (numpy's fastest path for many tiny blocks);
         # float32 cancellation costs ~1 um at metre-scale coordinates.
-        d2 = (
-            sq[cfg[:, None], ia][:, :, None]
-            + sq[cfg[:, None], ib][:, None, :]
-            - 2.0 * (pa @ pb.transpose(0, 2, 1))
-        )
+        d2 = sq[ja][:, :, None] + sq[jb][:, None, :] - 2.0 * (pa @ pb.transpose(0, 2, 1))
         d = (np.sqrt(np.maximum(d2, 0.0)) - self.rsum[pair]).reshape(len(cfg), -1)
         k = np.argmin(d, axis=1)
         v = d[np.arange(len(cfg)), k]

@@ -137,8 +137,9 @@ task:
     mass: 1.5
     friction:
     - 2.0
-    - 0.005
+    - 0.03
     - 0.0001
+    condim: 4
     geoms:
     - name: body
       type: box
@@ -229,32 +230,57 @@ task:
         object: box
         pos:
         - 0.0
-        - 0.4
+        - 0.42
         yaw_deg: -90.0
+    - label: raise
+      reach:
+        object: box
+        palms:
+          left_palm:
+          - 0.3
+          - 0.22
+          - 0.1
+          right_palm:
+          - -0.3
+          - 0.22
+          - 0.1
     - label: pre_contact
       reach:
         object: box
         palms:
           left_palm:
           - 0.26
-          - 0.02
+          - 0.0
           - 0.1
           right_palm:
           - -0.26
-          - 0.02
+          - 0.0
           - 0.1
+    - label: lower
+      reach:
+        object: box
+        palms:
+          left_palm:
+          - 0.26
+          - 0.0
+          - 0.0
+          right_palm:
+          - -0.26
+          - 0.0
+          - 0.0
     - label: contact
       reach:
         object: box
         palms:
           left_palm:
-          - 0.18
+          - 0.17
           - 0.0
           - 0.0
           right_palm:
-          - -0.18
+          - -0.17
           - 0.0
           - 0.0
+        tolerance: 0.04
     - label: grasp
       grasp:
         left: 1.0
@@ -401,6 +427,7 @@ sim:
   - 0.0001
 control:
   locomotion:
+    solve_hz: 125
     gait:
       single_support_s: 0.4
       double_support_ratio: 0.25
@@ -463,14 +490,12 @@ control:
       enabled: true
       gain: 1.0
       deadband: 0.04
+      step_deadband: 0.02
       max_offset:
       - 0.12
       - 0.1
       min_feet_width: 0.16
       min_time_left: 0.05
-      dcm_feedback: true
-      dcm_gain: 4.0
-      cop_margin: 0.01
     fall:
       min_pelvis_height: 0.3
       foot_bodies:
@@ -545,6 +570,9 @@ control:
       tolerance: 0.02
       refine_rounds: 3
       refine_settle_s: 0.4
+    follow:
+      iterations: 8
+      max_ik_error: 0.05
     contact_bodies:
     - left_wrist_yaw_link
     - right_wrist_yaw_link
@@ -577,6 +605,29 @@ annotate_skills:
   min_gap: 3
   object_speed: 0.02
   overrides: {}
+generate_demos:
+  num_demos: 100
+  max_trials: 300
+  num_workers: 1
+  shard: 0
+  num_shards: 1
+  motion_noise: 0.02
+  init_noise:
+    joint: 0.02
+    base_xy: 0.03
+    base_yaw_deg: 3.0
+  collision_check: true
+  locomotion_interleaving: true
+  track_orientation: false
+  settle_s: 0.5
+  walk_timeout_s: 30.0
+  keep_rejected: false
+  render:
+    cameras:
+    - ego
+    image_height: 128
+    image_width: 128
+    use_videos: true
 train_dit:
   group: multitask
   sources:

@@ -2,12 +2,13 @@
 
 Random configurations per task: joint angles uniform within limits (a fifth of them) or the
 home pose plus Gaussian noise (0.15 rad, the rest); the base 0.3-1.2 m from a random task
-entity, facing it +-60 deg, 5 cm below to 3 cm above standing height, tilted up to 5 deg; on several task layouts
-(``SimEnv.reset(seed)``). Ground truth: ``mj_collision`` on the same configuration, any contact
-involving the robot except those the checker allows (soles on the floor). A false negative is a
-MuJoCo contact the spheres miss; a false positive a sphere overlap without a MuJoCo contact
-(expected near contact: the spheres are inflated by the margin). A check is one whole robot
-configuration against the scene, forward kinematics included. Writes
+entity, facing it +-60 deg, 5 cm below to 3 cm above standing height, tilted up to 5 deg; on
+several task layouts (``SimEnv.reset(seed)``). Ground truth: ``mj_collision`` on the same
+configuration, any contact involving the robot except those the checker allows (soles on the
+floor). A false negative is a MuJoCo contact the spheres miss; a false positive a sphere
+overlap without a MuJoCo contact (expected near contact: the spheres are inflated by the
+margin; the benchmark reports MuJoCo's distance of the flagged pair). A check is one whole
+robot configuration against the scene, forward kinematics included. Writes
 benchmarks/results/collision.json.
 
     python benchmarks/collision.py [--tasks box_lift,push_button] [--configs 20000]
@@ -68,7 +69,12 @@ def sample_configs(scene, env, rng: np.random.Generator, n: int) -> np.ndarray:
     # yaw about z, then a tilt about a horizontal axis: q = q_tilt * q_yaw
     qy = np.stack([np.cos(yaw / 2), 0 * yaw, 0 * yaw, np.sin(yaw / 2)], axis=1)
     qt = np.stack(
-        [np.cos(tilt / 2), np.sin(tilt / 2) * np.cos(tilt_axis), np.sin(tilt / 2) * np.sin(tilt_axis), 0 * tilt],
+        [
+            np.cos(tilt / 2),
+            np.sin(tilt / 2) * np.cos(tilt_axis),
+            np.sin(tilt / 2) * np.sin(tilt_axis),
+            0 * tilt,
+        ],
         axis=1,
     )
     q[:, a + 3 : a + 7] = _quat_mul(qt, qy)
@@ -125,6 +131,33 @@ def _allowed_pairs(model, checker) -> set[tuple[int, int]]:
     return out
 
 
+def false_positive_clearance(model, data, qpos, result, idx, checker, limit: int = 500) -> dict:
+    """MuJoCo's own distance (``mj_geomDistance``) between the geoms of the pair the spheres
+    flagged, for up to ``limit`` false positives: how close the spheres' "collision" really was."""
+    robot_geoms = {}
+    for g in range(model.ngeom):
+        if model.geom_contype[g] or model.geom_conaffinity[g]:
+            robot_geoms.setdefault(int(model.geom_bodyid[g]), []).append(g)
+    out = []
+    fromto = np.zeros(6)
+    for i in idx[:limit]:
+        data.qpos[:] = qpos[i]
+        mujoco.mj_kinematics(model, data)
+        other = int(result.other[i])
+        others = robot_geoms[other - model.ngeom] if other >= model.ngeom else [other]
+        out.append(
+            min(
+                mujoco.mj_geomDistance(model, data, g1, g2, 1.0, fromto)
+                for g1 in robot_geoms[int(result.body[i])]
+                for g2 in others
+            )
+        )
+    if not out:
+        return {}
+    mm = 1000.0 * np.array(out)
+    return {"p50": float(np.median(mm)), "p95": float(np.percentile(mm, 95)), "max": float(mm.max())}
+
+
 def throughput(checker, qpos: np.ndarray) -> dict:
     """Best-of-REPEATS checks/s of the whole batch, and a breakdown of one pass."""
     best = 0.0
@@ -167,8 +200,8 @@ def run_task(task: str, n: int, seed: int) -> dict:
     checker = checker_for_scene(scene, cfg.control.collision, env.data)
     build_s = time.perf_counter() - t0
     rng = np.random.default_rng(seed)
-    truth, pred, dist, all_q = [], [], [], []
-    mj_rates = []
+    truth, pred, all_q = [], [], []
+    mj_rates, clearance = [], []
     for layout in range(LAYOUTS):
         env.reset(seed + layout)
         checker.set_world(env.data)
@@ -177,20 +210,23 @@ def run_task(task: str, n: int, seed: int) -> dict:
         gt, rate = mujoco_verdicts(scene.model, env.data, q, checker)
         truth.append(gt)
         pred.append(result.collides)
-        dist.append(result.min_distance)
         all_q.append(q)
         mj_rates.append(rate)
+        fp = np.flatnonzero(result.collides & ~gt)
+        clearance.append(false_positive_clearance(scene.model, env.data, q, result, fp, checker))
     truth, pred = np.concatenate(truth), np.concatenate(pred)
     fn = truth & ~pred
     fp = ~truth & pred
     perf = throughput(checker, np.concatenate(all_q))
     return {
-        "configs": int(len(truth)),
+        "configs": len(truth),
         "mujoco_colliding_share": float(truth.mean()),
         "false_negatives": int(fn.sum()),
         "false_positives": int(fp.sum()),
         "false_negative_rate": float(fn.sum() / max(1, truth.sum())),
         "false_positive_rate": float(fp.sum() / max(1, (~truth).sum())),
+        # MuJoCo distance of the flagged pair in false positives, mm (first layout)
+        "false_positive_true_clearance_mm": clearance[0],
         "robot_spheres": len(checker.spheres.robot),
         "world_spheres": len(checker.spheres.world),
         "model_build_s": build_s,

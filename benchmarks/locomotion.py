@@ -302,6 +302,7 @@ def main() -> int:
         "timing_s_per_sim_s": timing,
         "replans_per_sim_s": sum(e.replans for e in all_eps) / sim_s,
         "control_hz": ctl_hz,
+        "solve_hz": ctl_hz / next(iter(setups.values()))[1].every,
         "physics_hz": cfg.sim.physics_hz,
         "seeds": args.seeds,
         "randomization": {"joint_noise_rad": JOINT_NOISE, "speed": 0.2, "friction": 0.2, "push": PUSH},

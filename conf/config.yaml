@@ -9,6 +9,7 @@ defaults:
   - render_dataset: default
   - source_demo: default
   - annotate_skills: default
+  - generate_demos: default
   - train_dit: default
   - profile: default  # last, so a profile overrides any stage's settings
   - _self_

@@ -38,7 +38,9 @@ objects:
     placement: {relative_to: table/top, pos: [-0.25, 0.0, 0.1005], yaw_deg: 90.0}
     randomize: {x: [-0.01, 0.01], y: [-0.02, 0.02], yaw_deg: [-1.8, 1.8]}
     mass: 1.5
-    friction: [2.0, 0.005, 0.0001]
+    friction: [2.0, 0.03, 0.0001]
+    # Torsional friction (condim 4, 0.03 m): held between two palms, the box does not pivot.
+    condim: 4
     geoms:
       - {name: body, type: box, size: [0.15, 0.125, 0.1], rgba: [0.76, 0.6, 0.42, 1]}
     sites:
@@ -74,9 +76,11 @@ examples:
 # beside the box first so they do not catch the table edge, then close on its sides.
 demo:
   steps:
-    - {label: approach, walk_to: {object: box, pos: [0.0, 0.40], yaw_deg: -90.0}}
-    - {label: pre_contact, reach: {object: box, palms: {left_palm: [0.26, 0.02, 0.10], right_palm: [-0.26, 0.02, 0.10]}}}
-    - {label: contact, reach: {object: box, palms: {left_palm: [0.18, 0.0, 0.0], right_palm: [-0.18, 0.0, 0.0]}}}
+    - {label: approach, walk_to: {object: box, pos: [0.0, 0.42], yaw_deg: -90.0}}
+    - {label: raise, reach: {object: box, palms: {left_palm: [0.30, 0.22, 0.10], right_palm: [-0.30, 0.22, 0.10]}}}
+    - {label: pre_contact, reach: {object: box, palms: {left_palm: [0.26, 0.0, 0.10], right_palm: [-0.26, 0.0, 0.10]}}}
+    - {label: lower, reach: {object: box, palms: {left_palm: [0.26, 0.0, 0.0], right_palm: [-0.26, 0.0, 0.0]}}}
+    - {label: contact, reach: {object: box, palms: {left_palm: [0.17, 0.0, 0.0], right_palm: [-0.17, 0.0, 0.0]}, tolerance: 0.04}}
     - {label: grasp, grasp: {left: 1.0, right: 1.0}}
     - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.15], right_palm: [0.0, 0.0, 0.15]}}}
     - {label: hold, hold: 1.0}

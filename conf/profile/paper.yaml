@@ -15,3 +15,11 @@ train_dit:
   sampling: {ddim_steps: 50}
   train: {steps: 200000, batch_size: 256, lr: 0.0001, log_every: 500, checkpoint_every: 5000}
   eval: {write_samples: 10}
+generate_demos:
+  num_demos: 1000
+  max_trials: 3000
+  num_workers: 16
+  render:
+    cameras: [ego, third_person]
+    image_height: 256
+    image_width: 256

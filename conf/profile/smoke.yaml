@@ -15,3 +15,9 @@ train_dit:
   sampling: {ddim_steps: 5}
   train: {steps: 40, batch_size: 8, log_every: 10, checkpoint_every: 20}
   eval: {write_samples: 1}
+generate_demos:
+  num_demos: 2
+  max_trials: 6
+  render:
+    image_height: 64
+    image_width: 64

@@ -101,6 +101,36 @@ class AnnotatePaths:
 
 
 @dataclass(frozen=True)
+class GeneratePaths:
+    root: Path
+
+    @property
+    def trials(self) -> Path:
+        """Per-trial results and episodes (kept across runs: resume)."""
+        return self.root / "trials"
+
+    @property
+    def episodes(self) -> Path:
+        """The accepted demos, in dataset order, with camera frames."""
+        return self.root / "episodes"
+
+    def episode(self, index: int) -> Path:
+        return self.episodes / f"episode_{index:06d}.mcap"
+
+    @property
+    def dataset(self) -> Path:
+        return self.root / "lerobot"
+
+    @property
+    def stats(self) -> Path:
+        return self.root / "stats.json"
+
+    @property
+    def plots(self) -> Path:
+        return self.root / "plots" / "trials.csv"
+
+
+@dataclass(frozen=True)
 class ArtifactPaths:
     """Paths of one task's artifacts under ``root`` (``artifacts/`` or a sweep folder)."""
 
@@ -134,6 +164,10 @@ class ArtifactPaths:
     @property
     def annotate_skills(self) -> AnnotatePaths:
         return AnnotatePaths(self.task_root / "annotate_skills")
+
+    @property
+    def generate_demos(self) -> GeneratePaths:
+        return GeneratePaths(self.task_root / "generate_demos")
 
     def dataset_repo_id(self, stage: str) -> str:
         """LeRobot repo id of a dataset the project writes (local only, never pushed)."""

@@ -6,7 +6,9 @@
      "skills": [{"name", "end_effectors": [str], "object": str,
                  "approach_start": int, "contact_onset": int, "release": int,
                  "frame_range": [start, end], "automatic": {boundary: bool},
-                 "ee_poses_in_object": {ee: [[x, y, z, qw, qx, qy, qz], ...]}}],
+                 "stance_in_object": [x, y, yaw],  # pelvis in the object's planar frame
+                 "ee_poses_in_object": {ee: [[x, y, z, qw, qx, qy, qz], ...]},  # per frame
+                 "ee_poses_in_start_frame": {ee: [...]}}],  # object frame at approach_start
      "dag": {"nodes": [str], "edges": [[before, after]], "groups": [[str]], "order": [str]},
      "object_motion": {object: [[onset, offset], ...]},
      "object_fixture_contact": {"object|fixture": [[onset, offset], ...]}}

@@ -18,6 +18,7 @@ from pipeline.config.stages import (
     TrainDitConfig,
 )
 from pipeline.control.config import ControlConfig
+from pipeline.generate.config import GenerateConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
 from pipeline.task.schema import TaskConfig
@@ -38,4 +39,5 @@ class RootConfig:
     render_dataset: RenderDatasetConfig = field(default_factory=RenderDatasetConfig)
     source_demo: SourceDemoConfig = field(default_factory=SourceDemoConfig)
     annotate_skills: AnnotateSkillsConfig = field(default_factory=AnnotateSkillsConfig)
+    generate_demos: GenerateConfig = field(default_factory=GenerateConfig)
     train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)

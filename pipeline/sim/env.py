@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import mujoco
@@ -41,6 +42,7 @@ class SimEnv:
         self._static_home = (self.model.body_pos.copy(), self.model.body_quat.copy())
         self.initial_qpos = self.data.qpos.copy()
         self.last_reset: ResetInfo | None = None
+        self.physics_wall_s = 0.0  # wall time spent inside mj_step (for efficiency reports)
 
     @property
     def time(self) -> float:
@@ -78,7 +80,9 @@ class SimEnv:
     def step(self, ctrl: np.ndarray | None = None, n: int = 1) -> None:
         if ctrl is not None:
             self.data.ctrl[:] = ctrl
+        t0 = time.perf_counter()
         mujoco.mj_step(self.model, self.data, nstep=n)
+        self.physics_wall_s += time.perf_counter() - t0
 
     def contacts(self) -> list[Contact]:
         m, d = self.model, self.data

@@ -64,6 +64,35 @@ class StateRecorder:
         self.w.add_stream_sample(ACTION, self.env.time, action, names=ACTION_NAMES)
 
 
+class RateRecorder:
+    """Records at the state and dataset rates when called after each control tick.
+
+    Args:
+        writer: the open episode writer.
+        env: the environment.
+        action: returns the current hybrid action vector.
+        on_state: called with the env at every recorded state (e.g. a success evaluator).
+    """
+
+    def __init__(self, writer: EpisodeWriter, env: SimEnv, action, on_state=None):
+        self.rec, self.env, self.action, self.on_state = StateRecorder(writer, env), env, action, on_state
+        sim = env.scene.sim_cfg
+        self.state_dt, self.action_dt = 1.0 / sim.state_hz, 1.0 / sim.dataset_hz
+        self.next_state = self.next_action = env.time
+        self.frames = 0
+
+    def __call__(self, env: SimEnv) -> None:
+        if env.time + 1e-9 >= self.next_state:
+            self.rec.record_state()
+            if self.on_state is not None:
+                self.on_state(env)
+            self.frames += 1
+            self.next_state += self.state_dt
+        if env.time + 1e-9 >= self.next_action:
+            self.rec.record_action(self.action())
+            self.next_action += self.action_dt
+
+
 def qpos_names(m) -> list[str]:
     names = [f"qpos{i}" for i in range(m.nq)]
     suffix = {

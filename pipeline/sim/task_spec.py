@@ -129,6 +129,7 @@ def _add_geoms(spec, body, owner: str, geoms, entity: EntitySpec, mass, where: s
             quat=euler_deg_quat(g.euler_deg),
             rgba=g.rgba,
             friction=g.friction if g.friction is not None else entity.friction,
+            condim=entity.condim,
             contype=1 if g.collide else 0,
             conaffinity=1 if g.collide else 0,
             group=0 if g.collide else 1,

@@ -8,7 +8,7 @@ import numpy as np
 
 from pipeline.artifacts.episode import Episode
 from pipeline.skills.dag import build_dag
-from pipeline.skills.object_frames import poses_in_object
+from pipeline.skills.object_frames import poses_in_object, stance_in_object
 from pipeline.skills.segment import SegmentParams, apply_overrides, segment_skills
 from pipeline.skills.timeline import Timeline, build_timeline
 
@@ -47,8 +47,13 @@ def annotate(
         doc = asdict(seg)
         doc["frame_range"] = [seg.approach_start, seg.end]
         doc.pop("end")
+        doc["stance_in_object"] = stance_in_object(tl, seg.object, seg.approach_start)
         doc["ee_poses_in_object"] = {
             e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end).tolist()
+            for e in seg.end_effectors
+        }
+        doc["ee_poses_in_start_frame"] = {
+            e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end, frozen=True).tolist()
             for e in seg.end_effectors
         }
         skills.append(doc)

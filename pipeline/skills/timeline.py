@@ -23,6 +23,8 @@ class Timeline:
     ee_pos: dict[str, np.ndarray]  # palm site -> [N, 3]
     ee_rot: dict[str, np.ndarray]  # palm site -> [N, 3, 3]
     ee_body: dict[str, np.ndarray]  # palm site -> [N, 3] position in the pelvis frame
+    pelvis_pos: np.ndarray  # [N, 3]
+    pelvis_rot: np.ndarray  # [N, 3, 3]
     obj_pos: dict[str, np.ndarray]  # body -> [N, 3]
     obj_rot: dict[str, np.ndarray]  # body -> [N, 3, 3]
     hand_dist: dict[tuple[str, str], np.ndarray]  # (palm site, body) -> [N] min signed distance
@@ -87,6 +89,7 @@ def build_timeline(
         t=stream.t.copy(),
         ee_pos={e: np.zeros((n, 3)) for e in ees}, ee_rot={e: np.zeros((n, 3, 3)) for e in ees},
         ee_body={e: np.zeros((n, 3)) for e in ees},
+        pelvis_pos=np.zeros((n, 3)), pelvis_rot=np.zeros((n, 3, 3)),
         obj_pos={o: np.zeros((n, 3)) for o in objects}, obj_rot={o: np.zeros((n, 3, 3)) for o in objects},
         hand_dist={(e, o): np.zeros(n) for e in ees for o in objects},
         fixture_dist={(o, f): np.zeros(n) for o in objects for f in fixtures if o != f},
@@ -96,6 +99,7 @@ def build_timeline(
             data.qpos[:] = stream.data[k]
             mujoco.mj_kinematics(model, data)
             pelvis_p, pelvis_r = data.xpos[base], data.xmat[base].reshape(3, 3)
+            tl.pelvis_pos[k], tl.pelvis_rot[k] = pelvis_p, pelvis_r
             for e, s in sites.items():
                 tl.ee_pos[e][k] = data.site_xpos[s]
                 tl.ee_rot[e][k] = data.site_xmat[s].reshape(3, 3)

@@ -20,7 +20,7 @@ from pipeline.control.facade.controller import WholeBodyController
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
-from pipeline.sim.recorder import StateRecorder, episode_meta
+from pipeline.sim.recorder import RateRecorder, episode_meta
 from pipeline.sim.spatial import quat_yaw, rotate_z
 from pipeline.task.demo import DemoStep
 from pipeline.task.success import SuccessEvaluator
@@ -47,27 +47,6 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
         obj = getattr(getattr(step, given[0]), "object", None)
         if obj is not None and obj not in entities:
             raise ConfigError(f"{where}: demo.steps[{i}].{given[0]}.object: unknown entity '{obj}'")
-
-
-class _Recorder:
-    """Records at the state and dataset rates from the controller's tick hook."""
-
-    def __init__(self, writer: EpisodeWriter, env: SimEnv, controller: WholeBodyController, on_state):
-        self.rec, self.env, self.c, self.on_state = StateRecorder(writer, env), env, controller, on_state
-        sim = env.scene.sim_cfg
-        self.state_dt, self.action_dt = 1.0 / sim.state_hz, 1.0 / sim.dataset_hz
-        self.next_state = self.next_action = env.time
-        self.frames = 0
-
-    def __call__(self, env: SimEnv) -> None:
-        if env.time + 1e-9 >= self.next_state:
-            self.rec.record_state()
-            self.on_state(env)
-            self.frames += 1
-            self.next_state += self.state_dt
-        if env.time + 1e-9 >= self.next_action:
-            self.rec.record_action(self.c.action.to_vector())
-            self.next_action += self.action_dt
 
 
 def _object_frame(env: SimEnv, name: str) -> tuple[np.ndarray, float]:
@@ -98,7 +77,7 @@ def _execute(env: SimEnv, cfg, writer: EpisodeWriter) -> DemoResult:
     evaluator = SuccessEvaluator(env.scene)
     evaluator.reset(env.data)
     controller = WholeBodyController(env, cfg)
-    rec = _Recorder(writer, env, controller, lambda e: evaluator.update(e.data))
+    rec = RateRecorder(writer, env, lambda: controller.action.to_vector(), lambda e: evaluator.update(e.data))
     controller.on_tick.append(rec)
     rec(env)  # the initial state
     phases, t0 = [], env.time
@@ -138,8 +117,12 @@ def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
         return c.reach(targets, tolerance=step.reach.tolerance)
     if step.move is not None:
         r = env.scene.robot
-        targets = [PalmTarget(site, env.data.site_xpos[r.palm_site_ids[site.split("_")[0]]] + np.asarray(d))
-                   for site, d in step.move.palms.items()]  # fmt: skip
+
+        def start(site: str) -> np.ndarray:  # from the last target: a squeeze stays a squeeze
+            measured = env.data.site_xpos[r.palm_site_ids[site.split("_")[0]]]
+            return c.palm_targets.get(site, measured)
+
+        targets = [PalmTarget(site, start(site) + np.asarray(d)) for site, d in step.move.palms.items()]
         return c.reach(targets, tolerance=step.move.tolerance)
     if step.grasp is not None:
         c.action.grasp[:] = [step.grasp.left, step.grasp.right]

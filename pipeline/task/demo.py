@@ -6,7 +6,8 @@ sampled layout:
 
 - ``walk_to``: pelvis goal ``pos`` [x, y] and heading ``yaw_deg`` in ``object``'s frame.
 - ``reach``: ``palms`` {site: [x, y, z]} in ``object``'s frame; optional ``tolerance`` (m).
-- ``move``: ``palms`` {site: [dx, dy, dz]} world offsets from where the palms are (lift, push).
+- ``move``: ``palms`` {site: [dx, dy, dz]} world offsets from the palms' last targets (lift,
+  push; a squeeze stays a squeeze), or from where they are if they had none.
 - ``grasp``: adhesion signals {left, right} in [0, 1].
 - ``hold``: stand for ``seconds``.
 

@@ -95,6 +95,9 @@ class EntitySpec:
     mass: float | None = None  # total mass of the geoms, spread by volume; None: density
     density: float = 1000.0
     friction: list[float] = field(default_factory=lambda: [1.0, 0.005, 0.0001])
+    # Contact dimensionality of its geoms: 3 (sliding friction, MuJoCo's default), 4 (plus
+    # torsional: a box held between two palms does not pivot) or 6 (plus rolling).
+    condim: int = 3
     geoms: list[GeomSpec] = field(default_factory=list)
     sites: list[SiteSpec] = field(default_factory=list)
     bodies: list[BodySpec] = field(default_factory=list)

@@ -16,5 +16,8 @@ reach:
   tolerance: 0.02
   refine_rounds: 3
   refine_settle_s: 0.4
+follow:
+  iterations: 8
+  max_ik_error: 0.05
 contact_bodies: [left_wrist_yaw_link, right_wrist_yaw_link, left_wrist_pitch_link, right_wrist_pitch_link,
                  left_wrist_roll_link, right_wrist_roll_link]

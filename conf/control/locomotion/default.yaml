@@ -1,6 +1,7 @@
 # conf/control/locomotion: see pipeline/control/locomotion/config.py
 # Lower-body controller: placo WalkPatternGenerator gait + DynamicsSolver torques on the state
 # measured from MuJoCo. The gait and task values are the ones DESIGN.md measured to walk.
+solve_hz: 125  # QP + gait rate (<= the call rate); torques are held in between
 gait:
   single_support_s: 0.40
   double_support_ratio: 0.25
@@ -43,9 +44,6 @@ push_recovery:
   max_offset: [0.12, 0.10]
   min_feet_width: 0.16
   min_time_left: 0.05
-  dcm_feedback: true
-  dcm_gain: 4.0
-  cop_margin: 0.01
 fall:
   min_pelvis_height: 0.3
   foot_bodies: [left_ankle_roll_link, right_ankle_roll_link]

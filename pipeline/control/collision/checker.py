@@ -3,10 +3,10 @@
 A check takes full ``qpos`` vectors (batched), runs the robot's forward kinematics in numpy,
 places the robot spheres, and tests them against
 
-- the world bodies (fixtures, objects): one distance-grid lookup per sphere and body,
+- the world bodies (fixtures, objects): distance-grid lookups (``worldcheck``),
 - plane geoms (the floor): analytic half-spaces,
-- the robot itself: sphere pairs of the body pairs MuJoCo would test, after a bounding-sphere
-  test per body pair.
+- the robot itself: sphere pairs of the body pairs MuJoCo would test (``selfcheck``),
+both behind a broad phase on clusters of a few robot spheres (``clusters``).
 
 Contacts the task wants are masked (``allow_contact``) or made tolerable by shrinking the
 touching link's spheres (``shrink``), as HumanoidMimicGen does for a palm on a box.

@@ -17,9 +17,11 @@ def checker_for_scene(
     ``allow_contact``/``shrink``. ``data``: the world state (e.g. ``SimEnv.data`` after reset);
     ``None``: the nominal layout."""
     if data is None:
-        data = mujoco.MjData(scene.model)
-        data.qpos[:] = scene.home_qpos
-        mujoco.mj_kinematics(scene.model, data)
+        from pipeline.sim.env import SimEnv  # the nominal layout is the env's to place
+
+        env = SimEnv(scene)
+        env.reset(None)
+        data = env.data
     entities = {name: e.subtree_body_ids for name, e in scene.entities.items()}
     return CollisionChecker(scene.model, scene.robot.body_ids, cfg, entities=entities, data=data)
 

@@ -83,12 +83,15 @@ class SelfPairs:
             return best, s1, s2
         ia, ib = self.members[self.ca[pair]], self.members[self.cb[pair]]  # (N, GROUP)
         flat, ns = c.reshape(-1, 3), c.shape[1]
+        sq = np.einsum("nk,nk->n", flat, flat)[:, None]
+        one = np.ones_like(sq)
+        # |a - b|^2 = [a, |a|^2, 1] . [-2b, 1, |b|^2]: one batched matmul of (N, GROUP, 5) blocks
+        # (numpy's fastest path for many tiny products); float32 cancellation costs ~1 um at
+        # metre-scale coordinates.
+        left = np.concatenate([flat, sq, one], axis=1)
+        right = np.concatenate([-2.0 * flat, one, sq], axis=1)
         ja, jb = cfg[:, None] * ns + ia, cfg[:, None] * ns + ib
-        pa, pb = flat[ja], flat[jb]  # (N, GROUP, 3)
-        sq = np.einsum("nk,nk->n", flat, flat)
-        # |a - b|^2 through one batched matmul (numpy's fastest path for many tiny blocks);
-        # float32 cancellation costs ~1 um at metre-scale coordinates.
-        d2 = sq[ja][:, :, None] + sq[jb][:, None, :] - 2.0 * (pa @ pb.transpose(0, 2, 1))
+        d2 = left[ja] @ right[jb].transpose(0, 2, 1)
         d = (np.sqrt(np.maximum(d2, 0.0)) - self.rsum[pair]).reshape(len(cfg), -1)
         k = np.argmin(d, axis=1)
         v = d[np.arange(len(cfg)), k]

@@ -31,9 +31,16 @@ class ReachConfig:
 
 
 @dataclass
+class FollowConfig:
+    iterations: int = MISSING  # IK iterations per step after the first
+    max_ik_error: float = MISSING  # m: a step whose IK misses by more ends the motion
+
+
+@dataclass
 class FacadeConfig:
     walk_to: WalkToConfig = MISSING
     reach: ReachConfig = MISSING
+    follow: FollowConfig = MISSING
     # Robot bodies allowed to touch task entities (the hands); any other robot-entity contact
     # ends a motion as "collided".
     contact_bodies: list[str] = MISSING

@@ -60,6 +60,9 @@ class WholeBodyController:
         }
         self._entity_bodies = {b for e in self.scene.entities.values() for b in e.subtree_body_ids}
         self.on_tick: list[Callable[[SimEnv], None]] = []
+        # The last commanded palm targets (world): a squeeze stays a squeeze when a
+        # following motion is given relative to them.
+        self.palm_targets: dict[str, np.ndarray] = {}
         self.reset()
 
     @property
@@ -72,6 +75,7 @@ class WholeBodyController:
     def reset(self) -> None:
         """Stand where the robot is, holding its current upper-body pose."""
         r, d = self.scene.robot, self.env.data
+        self.palm_targets = {}
         self.loco.reset(self.env)
         self.action = HybridAction(
             upper_body=d.qpos[r.qpos_adr][self._upper_idx].copy(),
@@ -197,6 +201,8 @@ class WholeBodyController:
         """
         r, rc = self.scene.robot, self.cfg.reach
         tol = rc.tolerance if tolerance is None else tolerance
+        for t in targets:
+            self.palm_targets[t.site] = np.asarray(t.pos, float).copy()
         palms = self.env.data.site_xpos
         aims = [PalmTarget(t.site, np.asarray(t.pos, float).copy(), t.rot) for t in targets]
         total, sets, errors = 0.0, [], {}
@@ -226,6 +232,48 @@ class WholeBodyController:
             result.status = TIMEOUT
             result.reason = f"palm {worst:.3f} m from its target after {total:.2f} s ({len(sets)} rounds)"
         return result
+
+    def follow(
+        self,
+        targets: Callable[[int], list[PalmTarget]],
+        grasp: Callable[[int], np.ndarray],
+        steps: int,
+        rate_hz: float,
+        noise: Callable[[], np.ndarray] | None = None,
+    ) -> MotionResult:
+        """Track a sequence of palm targets (a replayed skill) at ``rate_hz``.
+
+        Step 0 solves the whole-body IK with escalation from the measured state; later steps
+        re-solve from the previous solution with the same joint set and a few iterations (the
+        targets move little per step). Each solution's upper-body targets (plus optional
+        ``noise()``, the generator's motion noise) and pelvis height are held for one step
+        while the grasp signals follow ``grasp(k)``.
+        """
+        r, rf = self.scene.robot, self.cfg.follow
+        plan, joint_set = self.env.data.qpos.copy(), None
+        dt = 1.0 / rate_hz
+        for k in range(steps):
+            sets = None if joint_set is None else [joint_set]
+            sol = self.ik.solve(plan, targets(k), joint_sets=sets,
+                                iterations=None if joint_set is None else rf.iterations)  # fmt: skip
+            if joint_set is None:
+                if not sol.success:
+                    return MotionResult(UNREACHABLE, sol.reason, details={"step": k, "tried": sol.tried})
+                joint_set = sol.joint_set
+            worst = max(sol.position_errors.values(), default=0.0)
+            if worst > rf.max_ik_error:
+                return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with {joint_set}",
+                                    details={"step": k, "joint_set": joint_set})  # fmt: skip
+            plan = sol.qpos
+            upper = plan[r.qpos_adr][self._upper_idx]
+            self.action.upper_body = upper + (noise() if noise is not None else 0.0)
+            self.action.command[3] = float(plan[r.base_qpos_adr + 2])
+            self.action.grasp[:] = np.clip(grasp(k), 0.0, 1.0)
+            result = self._run(dt)
+            if not result.ok:
+                result.details = {"step": k, "joint_set": joint_set}
+                return result
+        return MotionResult(DONE, duration_s=steps * dt, details={"joint_set": joint_set})
 
     def _move_to(self, qpos: np.ndarray, settle_s: float) -> MotionResult:
         """Interpolate the upper-body targets and pelvis height to those of ``qpos``."""

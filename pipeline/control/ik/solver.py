@@ -72,7 +72,8 @@ class WholeBodyIK:
                 pts.append((T[:3, :3] @ np.array([sx * hx, sy * hy, 0.0]) + T[:3, 3])[:2])
         return _convex_hull(pts)[::-1]  # placo wants the polygon clockwise
 
-    def _attempt(self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet):
+    def _attempt(self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet,
+                 iterations: int | None = None):
         placo, cfg, robot = self._placo, self.cfg, self.robot
         self.map.to_placo(qpos)
         solver = placo.KinematicsSolver(robot)
@@ -119,8 +120,9 @@ class WholeBodyIK:
         solver.add_regularization_task(cfg.regularization)
         # The targets travel from the palms' start to the goal over the first half of the
         # iterations: one big jump lands large motions in local minima.
-        ramp = max(1, cfg.iterations // 2)
-        for k in range(cfg.iterations):
+        iterations = cfg.iterations if iterations is None else iterations
+        ramp = max(1, iterations // 2)
+        for k in range(iterations):
             s = min(1.0, (k + 1) / ramp)
             for task, start, goal in moving:
                 task.target_world = start + s * (goal - start)
@@ -142,6 +144,8 @@ class WholeBodyIK:
         qpos: np.ndarray,
         targets: list[PalmTarget],
         reject: Callable[[np.ndarray], str | None] | None = None,
+        joint_sets: list[str] | None = None,
+        iterations: int | None = None,
     ) -> IKResult:
         """Reach ``targets`` from the full MuJoCo ``qpos``, escalating the free joints.
 
@@ -150,12 +154,16 @@ class WholeBodyIK:
             targets: palm targets in world coordinates.
             reject: optional check of a solution (e.g. the sphere collision model) that
                 returns a reason to reject it, or None to accept.
+            joint_sets: names of the sets to try (default: all, in escalation order).
+            iterations: QP iterations per attempt (default: ``ik.iterations``); tracking a
+                slowly moving target from the previous solution needs only a few.
         """
+        sets = [s for s in self.cfg.joint_sets if joint_sets is None or s.name in joint_sets]
         tried, best = [], None
-        for joint_set in self.cfg.joint_sets:
+        for joint_set in sets:
             tried.append(joint_set.name)
             try:
-                ok, sol, pos_err, rot_err = self._attempt(qpos, targets, joint_set)
+                ok, sol, pos_err, rot_err = self._attempt(qpos, targets, joint_set, iterations)
                 reason = ""
             except RuntimeError as exc:  # placo raises on an infeasible QP
                 ok, sol, pos_err, rot_err = False, qpos.copy(), {}, {}

@@ -79,9 +79,6 @@ class PushRecoveryConfig:
     max_offset: list[float] = MISSING  # m, [forward, lateral] bound on the offset
     min_feet_width: float = MISSING  # m, the landing foot never comes laterally closer
     min_time_left: float = MISSING  # s, no footstep change this close to touchdown
-    dcm_feedback: bool = MISSING  # CoM task driven by the DCM error (CoP within the feet)
-    dcm_gain: float = MISSING  # 1/s, decay rate of the DCM error
-    cop_margin: float = MISSING  # m, the commanded CoP stays this far inside the feet
 
 
 @dataclass
@@ -95,6 +92,7 @@ class FallConfig:
 class LocomotionConfig:
     """Lower-body controller settings."""
 
+    solve_hz: float = MISSING  # QP + gait rate; between solves the last torques are held
     gait: GaitConfig = field(default_factory=GaitConfig)
     solver: SolverConfig = field(default_factory=SolverConfig)
     stand: StandConfig = field(default_factory=StandConfig)

@@ -74,6 +74,9 @@ class LocomotionController:
     def __init__(self, scene: Scene, cfg: LocomotionConfig, robot_cfg: RobotConfig, control_hz=None):
         self.scene, self.cfg = scene, cfg
         self.dt = 1.0 / (control_hz or scene.sim_cfg.control_hz)
+        # The QP and the gait run at ``cfg.solve_hz`` (at most the call rate); between solves
+        # ``step`` returns the last torques (zero-order hold), so callers keep their rate.
+        self.every = max(1, round(1.0 / (self.dt * cfg.solve_hz))) if cfg.solve_hz else 1
         r = scene.robot
         self.robot = load_placo_robot(robot_cfg)
         self.sync = StateSync(r, self.robot)
@@ -82,7 +85,7 @@ class LocomotionController:
         effort = dict(zip(r.joint_names, np.minimum(-self.lo, self.hi), strict=True))
         posture = {n: robot_cfg.home.get(n, 0.0) for n in r.joint_names if n not in UPPER_BODY_JOINTS}
         s = cfg.solver
-        self.wbc = WholeBodySolver(self.robot, s, self.dt, effort, UPPER_BODY_JOINTS, posture)
+        self.wbc = WholeBodySolver(self.robot, s, self.dt * self.every, effort, UPPER_BODY_JOINTS, posture)
         self.gait = GaitPlanner(self.robot, cfg.gait, s.contact.length, s.contact.width)
         self.falls = FallDetector(scene, cfg.fall)
         self.status = LocomotionStatus()
@@ -93,7 +96,6 @@ class LocomotionController:
         self._stand: GaitSample | None = None
         self._com, self._com_vel = np.zeros(3), np.zeros(3)
         self._phase_dcm_end = np.zeros(2)
-        self._half_foot = 0.5 * np.array([s.contact.length, s.contact.width]) - cfg.push_recovery.cop_margin
         import placo
 
         self._left = placo.HumanoidRobot_Side.left
@@ -121,10 +123,14 @@ class LocomotionController:
             upper_body_targets: 17 joint angles in ``UPPER_BODY_JOINTS`` order.
         """
         st = self.status
+        if self._tick % self.every:
+            self._tick += 1
+            st.time = self._t = self._t + self.dt
+            return self._tau.copy()  # hold the last solve's torques
         t0 = time.perf_counter()
         self.sync.pull(env.data)
         t1 = time.perf_counter()
-        if self._tick % self.cfg.fall.check_every == 0 and st.mode != FALLEN:
+        if (self._tick // self.every) % self.cfg.fall.check_every == 0 and st.mode != FALLEN:
             reason = self.falls.check(env.data)
             if reason is not None:
                 st.mode, st.fell, st.fall_reason, st.fell_at = FALLEN, True, reason, self._t
@@ -144,7 +150,7 @@ class LocomotionController:
             self._walk(step, wanted)
         t2 = time.perf_counter()
         if st.mode == WALKING:
-            self._apply(self.gait.sample(self._t), self._t)
+            self._apply(self.gait.sample(self._t))
         else:
             self._apply(self._stand)
         self.wbc.set_upper_body(upper_body_targets)
@@ -165,7 +171,7 @@ class LocomotionController:
     def _track_height(self, wanted: float) -> None:
         lo, hi = self.cfg.stand.pelvis_height_range
         target = float(np.clip(wanted, lo, hi))
-        rate = self.cfg.stand.pelvis_height_rate * self.dt
+        rate = self.cfg.stand.pelvis_height_rate * self.dt * self.every
         self._height += float(np.clip(target - self._height, -rate, rate))
 
     def _step_of(self, command) -> tuple[np.ndarray, bool]:
@@ -174,7 +180,7 @@ class LocomotionController:
         # Slew-limit the velocity: starts and stops ramp instead of jumping a whole step
         # length (symmetric ramps also cancel in the distance walked).
         cmd = np.asarray(command[:3], dtype=float)
-        limit = np.asarray(g.max_accel) * self.dt
+        limit = np.asarray(g.max_accel) * self.dt * self.every
         self._vel += np.clip(cmd - self._vel, -limit, limit)
         vel = self._vel
         deadband = np.asarray(g.command_deadband)
@@ -266,22 +272,6 @@ class LocomotionController:
             return None, None
         return offset, offset
 
-    def _dcm_feedback(self, ref: GaitSample, t: float) -> np.ndarray:
-        """Horizontal CoM acceleration that steers the measured DCM back to the plan.
-
-        ``p_d = p_ref + (1 + k / w) (xi - xi_ref)`` is the CoP that makes the DCM error decay
-        at rate ``k``, clipped to the support polygon (the feet cannot push outside it), and
-        the LIPM gives the CoM acceleration ``w^2 (c - p_d)`` it implies.
-        """
-        pr, w = self.cfg.push_recovery, self.gait.omega
-        c, v = self._com[:2], self._com_vel[:2]
-        xi = c + v / w
-        p_ref = np.asarray(self.gait.trajectory.get_p_world_ZMP(t, w))[:2]
-        p_d = p_ref + (1.0 + pr.dcm_gain / w) * (xi - ref.dcm)
-        feet = [ref.feet[s] for s in SIDES if ref.support[s]]
-        p_d = _clip_to_polygon(p_d, _support_corners(feet, self._half_foot))
-        return w * w * (c - p_d)
-
     def _stand_here(self) -> None:
         feet = {s: _flat(self.robot.get_T_world_frame(f"{s}_foot")) for s in SIDES}
         self._stand = self._stand_sample(feet)
@@ -301,42 +291,7 @@ class LocomotionController:
             yaw=yaw,
         )
 
-    def _apply(self, ref: GaitSample, t: float | None = None) -> None:
+    def _apply(self, ref: GaitSample) -> None:
         self.wbc.set_feet(ref.feet, ref.feet_vel, ref.support)
-        if t is not None and self.cfg.push_recovery.dcm_feedback:
-            acc = self._dcm_feedback(ref, t)
-            self.wbc.set_com(self._com, self._com_vel, np.array([acc[0], acc[1], 0.0]))
-        else:
-            self.wbc.set_com(ref.com, ref.com_vel)
+        self.wbc.set_com(ref.com, ref.com_vel)
         self.wbc.set_pelvis(ref.yaw, self._height)
-
-
-def _support_corners(feet: list[np.ndarray], half: np.ndarray) -> np.ndarray:
-    """Corners (x, y) of the contact rectangles of ``feet`` (4x4 world poses)."""
-    local = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1]]) * half
-    return np.concatenate([T[:2, :2] @ local.T + T[:2, 3:4] for T in feet], axis=1).T
-
-
-def _clip_to_polygon(p: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """``p`` if it is inside the convex hull of ``points``, else the nearest point on it."""
-    pts = sorted(map(tuple, points))
-    hull: list = []
-    for seq in (pts, pts[::-1]):  # Andrew's monotone chain, counter-clockwise
-        start = len(hull)
-        for q in seq:
-            while len(hull) >= start + 2 and _cross(hull[-2], hull[-1], q) <= 0:
-                hull.pop()
-            hull.append(q)
-        hull.pop()
-    hull = np.asarray(hull)
-    edges = np.roll(hull, -1, axis=0) - hull
-    rel = p - hull
-    if np.all(edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0] >= 0):
-        return p
-    s = np.clip(np.sum(rel * edges, axis=1) / np.sum(edges * edges, axis=1), 0.0, 1.0)
-    nearest = hull + s[:, None] * edges
-    return nearest[np.argmin(np.sum((nearest - p) ** 2, axis=1))]
-
-
-def _cross(o, a, b) -> float:
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])

@@ -169,8 +169,9 @@ def _shift_future_footsteps(supports, offset: np.ndarray) -> None:
     where the DCM is heading and the rest of the walk follows from there."""
     stance = supports[0]
     stance_frames = {(str(f.side), tuple(np.round(f.frame[:2, 3], 6))) for f in stance.footsteps}
-    for support in supports[1:]:
-        for footstep in support.footsteps:
+    # index, never slice: a slice of placo's Supports is a copy and edits to it are lost
+    for i in range(1, len(supports)):
+        for footstep in supports[i].footsteps:
             key = (str(footstep.side), tuple(np.round(footstep.frame[:2, 3], 6)))
             if key in stance_frames:
                 continue  # the stance foot itself stays where it is

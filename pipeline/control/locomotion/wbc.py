@@ -99,11 +99,10 @@ class WholeBodySolver:
             task.position().dtarget_world = velocities[side]
             self.contacts[side].active = bool(support[side])
 
-    def set_com(self, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray | None = None) -> None:
-        """Horizontal CoM target and feed-forward acceleration (z is masked out)."""
+    def set_com(self, pos: np.ndarray, vel: np.ndarray) -> None:
+        """Horizontal CoM target (the z components are masked out)."""
         self.com.target_world = pos
         self.com.dtarget_world = vel
-        self.com.ddtarget_world = np.zeros(3) if acc is None else acc
 
     def set_pelvis(self, yaw: float, height: float) -> None:
         c, s = np.cos(yaw), np.sin(yaw)

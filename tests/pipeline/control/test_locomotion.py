@@ -94,3 +94,42 @@ def test_fall_is_detected_and_reported(setup):
     assert st.fall_reason and ("floor" in st.fall_reason or "pelvis" in st.fall_reason)
     assert st.fell_at is not None and st.fell_at < 2.0
     assert not np.any(ctl.step(env, np.zeros(4), setup[3]))  # limp once fallen
+
+
+def test_footstep_shift_moves_the_planned_footsteps(setup):
+    """Regression: a slice of placo's Supports is a copy, so the push-recovery shift was lost."""
+    from pipeline.control.locomotion.gait import _shift_future_footsteps
+
+    _, _, ctl, _ = setup
+    gait = ctl.gait
+    left, right = np.eye(4), np.eye(4)
+    left[1, 3], right[1, 3] = 0.12, -0.12
+    gait.start(0.0, left, right, np.array([0.0, 0.0, 0.66]), np.array([0.1, 0.0, 0.0]))
+    t = 0.5  # single support after the start
+    assert gait.wpg.can_replan_supports(gait.trajectory, t)
+    supports = gait.wpg.replan_supports(gait.footsteps, gait.trajectory, t, 0.0)
+    before = [f.frame[:2, 3].copy() for f in supports[1].footsteps]
+    _shift_future_footsteps(supports, np.array([0.0, -0.05]))
+    after = [f.frame[:2, 3] for f in supports[1].footsteps]
+    moved = [not np.allclose(a, b) for a, b in zip(after, before, strict=True)]
+    assert any(moved) and not all(moved)  # the landing foot moves, the stance foot stays
+    gait.trajectory = None
+
+
+def test_torques_are_held_between_solves(setup):
+    env, ctl = _reset(setup)
+    assert ctl.every == round(1.0 / (ctl.dt * setup[0].control.locomotion.solve_hz))
+    cmd = np.array([0.0, 0.0, 0.0, WALK_HEIGHT])
+    taus = [ctl.step(env, cmd, setup[3]) for _ in range(2 * ctl.every)]
+    for k in range(1, ctl.every):
+        assert np.array_equal(taus[k], taus[0])
+
+
+def test_side_push_while_walking_adapts_the_footsteps(setup):
+    _, ctl = _reset(setup)
+
+    def push(t):
+        return (0.0, 40.0, 0.0) if 1.5 <= t < 1.7 else (0.0, 0.0, 0.0)
+
+    _run(setup, 3.0, lambda t: (0.25, 0.0, 0.0, WALK_HEIGHT), push=push)
+    assert ctl.status.push_adaptations > 0

@@ -1,0 +1,44 @@
+"""Schema of ``conf/generate_demos``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from omegaconf import MISSING
+
+
+@dataclass
+class InitNoise:
+    """Initial-state noise on top of the task's randomization (HumanoidMimicGen)."""
+
+    joint: float = MISSING  # rad, uniform +- on every robot hinge
+    base_xy: float = MISSING  # m, uniform +- on the base position
+    base_yaw_deg: float = MISSING
+
+
+@dataclass
+class RenderSettings:
+    cameras: list[str] = MISSING
+    image_height: int = MISSING
+    image_width: int = MISSING
+    use_videos: bool = MISSING
+
+
+@dataclass
+class GenerateConfig:
+    """``generate_demos``: HumanoidMimicGen data generation in physics."""
+
+    num_demos: int = MISSING  # accepted episodes in the dataset
+    max_trials: int = MISSING  # give up after this many attempts
+    num_workers: int = MISSING  # processes
+    shard: int = MISSING  # this job's shard (trials i with i % num_shards == shard)
+    num_shards: int = MISSING
+    motion_noise: float = MISSING  # rad, Gaussian std on the replayed upper-body targets
+    init_noise: InitNoise = field(default_factory=InitNoise)
+    collision_check: bool = MISSING  # sphere-model check of the walk to the switch state
+    locomotion_interleaving: bool = MISSING  # False: retarget from the start stance (DexMimicGen)
+    track_orientation: bool = MISSING  # palm orientation targets too (else positions only)
+    settle_s: float = MISSING  # standing time after the last skill before judging
+    walk_timeout_s: float = MISSING
+    keep_rejected: bool = MISSING  # keep rejected trials' MCAP episodes (for debugging)
+    render: RenderSettings = field(default_factory=RenderSettings)

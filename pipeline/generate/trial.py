@@ -1,0 +1,192 @@
+"""One HumanoidMimicGen trial in physics: sample a new initial state, then for each frontier
+of the skill DAG walk to the adapted switch stance (collision-checked) and replay the
+adapted skill through whole-body IK with motion noise; judge it by the task predicate."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from pipeline.artifacts.episode import Stream
+from pipeline.artifacts.mcap_episode import EpisodeWriter
+from pipeline.control.facade.controller import COLLIDED, FELL, TIMEOUT, UNREACHABLE, WholeBodyController
+from pipeline.control.ik.solver import PalmTarget
+from pipeline.generate.adapt import SkillPlan, object_pose, world_stance, world_targets
+from pipeline.generate.config import GenerateConfig
+from pipeline.generate.seeds import trial_seed
+from pipeline.sim.env import SimEnv
+from pipeline.sim.recorder import RateRecorder, episode_meta
+from pipeline.sim.spatial import yaw_quat
+from pipeline.skills.dag import SkillDAG
+from pipeline.task.success import SuccessEvaluator
+
+# Failure reasons, as stats.json counts them.
+REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
+           "predicate_false")  # fmt: skip
+
+
+@dataclass
+class TrialResult:
+    trial: int
+    seed: int
+    accepted: bool
+    reason: str  # "" or one of REASONS
+    detail: str = ""
+    sim_s: float = 0.0
+    physics_wall_s: float = 0.0
+    frames: int = 0
+    skills: list[dict] = field(default_factory=list)
+    wall_s: float = 0.0
+
+
+class TrialRunner:
+    """Runs trials of one task; built once per worker (the controller and IK are reused)."""
+
+    def __init__(self, env: SimEnv, cfg, gen: GenerateConfig, plans: dict[str, SkillPlan],
+                 dag: SkillDAG, source_grasp: Stream, state_hz: float, checker=None):
+        self.env, self.cfg, self.gen, self.plans, self.dag = env, cfg, gen, plans, dag
+        self.grasp_src = source_grasp
+        self.state_hz = state_hz
+        self.checker = checker
+        self.controller = WholeBodyController(env, cfg)
+        self.evaluator = SuccessEvaluator(env.scene)
+
+    # ----------------------------------------------------------------- setup
+    def _initial_state(self, seed: int, rng: np.random.Generator) -> None:
+        env, n, r = self.env, self.gen.init_noise, self.env.scene.robot
+        env.reset(seed)
+        q = env.data.qpos
+        a = r.base_qpos_adr
+        q[r.qpos_adr] += rng.uniform(-n.joint, n.joint, size=len(r.qpos_adr))
+        q[a : a + 2] += rng.uniform(-n.base_xy, n.base_xy, size=2)
+        yaw = math.atan2(2 * (q[a + 3] * q[a + 6]), 1 - 2 * q[a + 6] ** 2)
+        q[a + 3 : a + 7] = yaw_quat(yaw + math.radians(rng.uniform(-n.base_yaw_deg, n.base_yaw_deg)))
+        mujoco.mj_forward(env.model, env.data)
+        self.controller.reset()
+
+    def _grasp_at(self, plan: SkillPlan, k: int) -> np.ndarray:
+        """Source grasp signals at segment step ``k`` (the dataset rate, from the segment start)."""
+        t = (plan.frames[0] / self.state_hz) + k / self.env.scene.sim_cfg.dataset_hz
+        g = self.grasp_src
+        i = min(int(np.searchsorted(g.t, t)), len(g.t) - 1)
+        return g.data[i, -2:]
+
+    # ------------------------------------------------------------------ run
+    def run(self, trial: int, path) -> TrialResult:
+        """Run trial ``trial`` and record it to the MCAP episode ``path``."""
+        task = self.env.scene.task.name
+        seed = trial_seed(task, trial)
+        rng = np.random.default_rng(seed)
+        self._initial_state(seed, rng)
+        env, c = self.env, self.controller
+        self.evaluator.reset(env.data)
+        meta = episode_meta(env, {}, seed, extra={"stage": "generate_demos", "trial": trial})
+        result = TrialResult(trial, seed, False, "")
+        t0 = env.time
+        with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
+            rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data))
+            c.on_tick[:] = [rec]
+            rec(env)
+            done: set[str] = set()
+            while len(done) < len(self.dag.nodes):
+                frontier = [n for n in self.dag.frontier(done)]
+                group = next((g for g in self.dag.groups if frontier[0] in g), [frontier[0]])
+                group = [n for n in group if n in frontier] or [frontier[0]]
+                ok = self._run_group(group, rng, result)
+                done |= set(group)
+                if not ok:
+                    break
+            if not result.reason:
+                c.stand(self.gen.settle_s)
+                success = self.evaluator.result()
+                if success.ever:
+                    result.accepted = True
+                else:
+                    result.reason = self._why_false()
+            result.sim_s = env.time - t0
+            result.frames = rec.frames
+            meta.extra.update(accepted=result.accepted, reason=result.reason, detail=result.detail)
+        c.on_tick.clear()
+        return result
+
+    def _why_false(self) -> str:
+        """A trial that ran to the end without success: dropped object, or just not there."""
+        m, d = self.env.model, self.env.data
+        for obj in self.env.scene.task.objects:
+            body = self.env.scene.entities[obj.name].body_id
+            if d.xpos[body][2] < 0.08 and self.env.initial_xpos[body][2] > 0.2:
+                return "dropped"
+        del m
+        return "predicate_false"
+
+    def _run_group(self, names: list[str], rng, result: TrialResult) -> bool:
+        env, c, gen = self.env, self.controller, self.gen
+        plans = [self.plans[n] for n in names]
+        lead = plans[0]
+        pos, rot = object_pose(env.model, env.data, lead.object)
+        if gen.locomotion_interleaving:
+            goal = world_stance(lead, pos, rot)
+            if gen.collision_check and self.checker is not None:
+                blocked = self._path_blocked(goal)
+                if blocked:
+                    result.reason, result.detail = "collision_planned", blocked
+                    return False
+            walk = c.walk_to(*goal, timeout_s=gen.walk_timeout_s)
+            if not walk.ok:
+                return self._fail(walk, result, names)
+            pos, rot = object_pose(env.model, env.data, lead.object)
+        frames = max(len(p) for plan in plans for p in plan.poses.values())
+        step = max(1, round(self.state_hz / env.scene.sim_cfg.dataset_hz))
+        steps = max(1, (frames - 1) // step + 1)
+        frozen = {plan.name: object_pose(env.model, env.data, plan.object) for plan in plans}
+
+        def targets(k: int) -> list[PalmTarget]:
+            out = []
+            for plan in plans:
+                p, r = frozen[plan.name]
+                for ee, (tp, tr) in world_targets(plan, p, r, k * step).items():
+                    out.append(PalmTarget(ee, tp, tr if gen.track_orientation else None))
+            return out
+
+        def grasp(k: int) -> np.ndarray:
+            g = np.zeros(2)
+            for plan in plans:
+                src = self._grasp_at(plan, k)
+                for ee in plan.end_effectors:
+                    side = 0 if ee.startswith("left") else 1
+                    g[side] = max(g[side], src[side])
+            return g
+
+        def noise() -> np.ndarray:
+            return rng.normal(0.0, gen.motion_noise, size=17) if gen.motion_noise > 0 else np.zeros(17)
+
+        follow = c.follow(targets, grasp, steps, env.scene.sim_cfg.dataset_hz, noise=noise)
+        result.skills.append({"skills": names, "status": follow.status, "joint_set": follow.details.get("joint_set")})
+        if not follow.ok:
+            return self._fail(follow, result, names)
+        return True
+
+    def _fail(self, motion, result: TrialResult, names: list[str]) -> bool:
+        result.reason = {UNREACHABLE: "ik_infeasible", COLLIDED: "collided", FELL: "fell",
+                         TIMEOUT: "walk_timeout"}.get(motion.status, "predicate_false")  # fmt: skip
+        result.detail = f"{'+'.join(names)}: {motion.reason}"
+        return False
+
+    def _path_blocked(self, goal) -> str:
+        """Sphere-model check of the straight walk to ``goal`` (the current body pose slid
+        along the base path): a reason when it collides."""
+        env, r = self.env, self.env.scene.robot
+        a = r.base_qpos_adr
+        start = env.data.qpos.copy()
+        end = start.copy()
+        end[a : a + 2] = goal[:2]
+        end[a + 3 : a + 7] = yaw_quat(goal[2])
+        self.checker.set_world(env.data)
+        path = self.checker.check_path(np.stack([start, end]))
+        if path.collides:
+            i = int(np.flatnonzero(path.samples.collides)[0])
+            return f"walk to ({goal[0]:.2f}, {goal[1]:.2f}): {path.samples.reason(i)}"
+        return ""

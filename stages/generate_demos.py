@@ -1,0 +1,99 @@
+"""generate_demos: HumanoidMimicGen data generation from the annotated source demo, in
+physics, resumable and shardable; writes the accepted demos (MCAP with camera frames), a
+LeRobot v3 dataset, stats.json and a per-trial plot.
+
+    python -m stages.generate_demos task=box_lift profile=smoke
+    python -m stages.generate_demos generate_demos.shard=1 generate_demos.num_shards=4
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+from collections import Counter
+
+from omegaconf import OmegaConf
+
+from pipeline.artifacts.atomic import write_json_atomic, write_text_atomic
+from pipeline.artifacts.errors import require_file
+from pipeline.artifacts.mcap_episode import read_episode
+from pipeline.artifacts.paths import ArtifactPaths
+from pipeline.artifacts.skills_file import read_skills
+from pipeline.config.schema import RootConfig
+from pipeline.generate.adapt import plans_from_skills
+from pipeline.generate.dataset import write_dataset
+from pipeline.generate.run import config_digest, prepare_trials_dir, run_trials, select_accepted, trial_mcap
+from pipeline.generate.trial import REASONS, TrialRunner
+from pipeline.sim.env import SimEnv
+from pipeline.sim.scene import build_scene
+from pipeline.skills.dag import build_dag
+from stages.runner import run_stage
+
+# What shapes a trial (a change restarts generation); counts and parallelism do not.
+NOT_SHAPING = ("num_demos", "max_trials", "num_workers", "shard", "num_shards", "render", "keep_rejected")
+
+
+def build_runner(cfg: RootConfig, skills_path: str, source_path: str) -> TrialRunner:
+    scene = build_scene(cfg.robot, cfg.task, cfg.sim)
+    env = SimEnv(scene)
+    env.reset(None)
+    doc = read_skills(skills_path)
+    dag = build_dag(cfg.task.skills, f"tasks/{cfg.task.name}.yaml")
+    source = read_episode(source_path)
+    checker = None
+    if cfg.generate_demos.collision_check:
+        from pipeline.control.collision.checker import CollisionChecker
+
+        entities = {n: e.subtree_body_ids for n, e in scene.entities.items()}
+        checker = CollisionChecker(scene.model, scene.robot.body_ids, cfg.control.collision, entities, env.data)
+    return TrialRunner(env, cfg, cfg.generate_demos, plans_from_skills(doc), dag,
+                       source.streams["/action"], cfg.sim.state_hz, checker)  # fmt: skip
+
+
+def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
+    gen, out = cfg.generate_demos, paths.generate_demos
+    skills = require_file(paths.annotate_skills.skills, "skills.json (run annotate_skills)")
+    source = require_file(paths.annotate_skills.episode, "annotated source demo (run annotate_skills)")
+    shaping = {k: v for k, v in dataclasses.asdict(gen).items() if k not in NOT_SHAPING}
+    full = OmegaConf.to_container(OmegaConf.structured(cfg))
+    digest = config_digest({"generate": shaping, **{k: full[k] for k in ("task", "robot", "sim", "control")},
+                            "skills": hashlib.sha256(skills.read_bytes()).hexdigest()})  # fmt: skip
+    prepare_trials_dir(out.trials, digest)
+    make_runner = functools.partial(build_runner, cfg, str(skills), str(source))
+    results = run_trials(make_runner, out.trials, gen)
+    chosen, considered = select_accepted(results, gen.num_demos)
+    scene = build_scene(cfg.robot, cfg.task, cfg.sim)
+    render = write_dataset(
+        SimEnv(scene), [trial_mcap(out.trials, i) for i in chosen], out.episodes, out.episode, out.dataset,
+        paths.dataset_repo_id("generate_demos"), gen.render, cfg.sim.dataset_hz, cfg.task.prompts,
+    )
+    trials = [results[i] for i in considered]
+    reasons = Counter(r.reason for r in trials if not r.accepted)
+    sim_s = sum(r.sim_s for r in trials)
+    wall = sum(getattr(r, "wall_s", 0.0) or 0.0 for r in trials)
+    physics = sum(r.physics_wall_s for r in trials)
+    n_ok = max(1, len(chosen))
+    write_json_atomic(out.stats, {
+        "task": cfg.task.name,
+        "requested": gen.num_demos,
+        "accepted": len(chosen),
+        "attempts": len(trials),
+        "generation_success_rate": len(chosen) / max(1, len(trials)),
+        "failures": {r: reasons.get(r, 0) for r in REASONS},
+        "sim_s_per_accepted": sim_s / n_ok,
+        "wall_s_per_accepted": wall / n_ok,
+        "physics_share": physics / wall if wall else None,
+        "sim_s_per_wall_s": sim_s / wall if wall else None,
+        **render,
+        "ablations": {k: shaping[k] for k in ("motion_noise", "collision_check", "locomotion_interleaving")}
+        | {"init_noise": shaping["init_noise"]},
+    })  # fmt: skip
+    rows = ["trial,accepted,sim_s,reason"] + [f"{r.trial},{int(r.accepted)},{r.sim_s:.2f},{r.reason}" for r in trials]
+    write_text_atomic(out.plots, "\n".join(rows) + "\n")
+    print(f"generate_demos {cfg.task.name}: {len(chosen)}/{gen.num_demos} accepted in {len(trials)} trials "
+          f"({dict(reasons)})")
+
+
+if __name__ == "__main__":
+    run_stage("generate_demos", run)

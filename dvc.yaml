@@ -69,3 +69,97 @@ stages:
     metrics:
       - artifacts/${task.name}/render_dataset/stats.json:
           cache: false
+  source_demo:
+    cmd: python -m stages.source_demo --params params.yaml
+    deps:
+      - stages/source_demo.py
+      - stages/runner.py
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/control
+      - pipeline/artifacts
+      - pipeline/sources
+      - assets/g1
+    params:
+      - artifacts_root
+      - task
+      - robot
+      - sim
+      - control
+      - source_demo
+    outs:
+      - artifacts/${task.name}/source/episode.mcap
+    metrics:
+      - artifacts/${task.name}/source/metrics.json:
+          cache: false
+  annotate_skills:
+    cmd: python -m stages.annotate_skills --params params.yaml
+    deps:
+      - stages/annotate_skills.py
+      - stages/runner.py
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/skills
+      - pipeline/artifacts
+      - assets/g1
+      - artifacts/${task.name}/source/episode.mcap
+    params:
+      - artifacts_root
+      - task
+      - robot
+      - sim
+      - annotate_skills
+    outs:
+      - artifacts/${task.name}/annotate_skills/skills.json
+      - artifacts/${task.name}/annotate_skills/episode.mcap
+  generate_demos:
+    cmd: python -m stages.generate_demos --params params.yaml
+    deps:
+      - stages/generate_demos.py
+      - stages/runner.py
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/control
+      - pipeline/generate
+      - pipeline/skills
+      - pipeline/artifacts
+      - assets/g1
+      - artifacts/${task.name}/annotate_skills/skills.json
+      - artifacts/${task.name}/annotate_skills/episode.mcap
+    params:
+      - artifacts_root
+      - task
+      - robot
+      - sim
+      - control
+      - generate_demos
+    outs:
+      # Per-trial results survive an interrupted run (resume); a settings change resets them.
+      - artifacts/${task.name}/generate_demos/trials:
+          persist: true
+      - artifacts/${task.name}/generate_demos/episodes
+      - artifacts/${task.name}/generate_demos/lerobot
+    metrics:
+      - artifacts/${task.name}/generate_demos/stats.json:
+          cache: false
+    plots:
+      - artifacts/${task.name}/generate_demos/plots/trials.csv:
+          cache: false
+          x: trial
+          y: sim_s
+          title: Simulated seconds per generation trial

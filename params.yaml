@@ -268,6 +268,16 @@ task:
           - -0.26
           - 0.0
           - 0.0
+        orient:
+          left_palm:
+          - 0.0
+          - 0.0
+          - -90.0
+          right_palm:
+          - 0.0
+          - 0.0
+          - -90.0
+        tolerance: 0.04
     - label: contact
       reach:
         object: box
@@ -280,6 +290,15 @@ task:
           - -0.17
           - 0.0
           - 0.0
+        orient:
+          left_palm:
+          - 0.0
+          - 0.0
+          - -90.0
+          right_palm:
+          - 0.0
+          - 0.0
+          - -90.0
         tolerance: 0.04
     - label: grasp
       grasp:
@@ -291,11 +310,11 @@ task:
           left_palm:
           - 0.0
           - 0.0
-          - 0.15
+          - 0.2
           right_palm:
           - 0.0
           - 0.0
-          - 0.15
+          - 0.2
     - label: hold
       hold: 1.0
 robot:
@@ -333,10 +352,12 @@ robot:
     right_knee_joint: 0.3
     left_ankle_pitch_joint: -0.2
     right_ankle_pitch_joint: -0.2
-    left_shoulder_pitch_joint: 0.1
-    right_shoulder_pitch_joint: 0.1
-    left_elbow_joint: -0.1
-    right_elbow_joint: -0.1
+    left_shoulder_pitch_joint: 0.2
+    right_shoulder_pitch_joint: 0.2
+    left_shoulder_roll_joint: 0.2
+    right_shoulder_roll_joint: -0.2
+    left_elbow_joint: 1.28
+    right_elbow_joint: 1.28
   stand_gains:
   - joints: .*_ankle_(pitch|roll)_joint
     kp: 400.0
@@ -580,6 +601,13 @@ control:
     - right_wrist_pitch_link
     - left_wrist_roll_link
     - right_wrist_roll_link
+    carry_contact_bodies:
+    - left_elbow_link
+    - right_elbow_link
+    - left_shoulder_yaw_link
+    - right_shoulder_yaw_link
+    - left_shoulder_roll_link
+    - right_shoulder_roll_link
 scene_check:
   episodes: 3
   duration_s: 3.0
@@ -598,10 +626,11 @@ source_demo:
   object: null
   seed: null
 annotate_skills:
-  contact_dist: 0.01
+  contact_dist: 0.003
   contact_dist_kinematic: 0.03
-  rest_speed: 0.03
-  min_rest: 5
+  rest_speed: 0.02
+  min_rest: 3
+  walk_speed: 0.05
   min_gap: 3
   object_speed: 0.02
   overrides: {}

@@ -77,10 +77,13 @@ examples:
 demo:
   steps:
     - {label: approach, walk_to: {object: box, pos: [0.0, 0.42], yaw_deg: -90.0}}
+    # Palms face the box sides, fingers pointing forward (-90 deg about z in the box frame).
     - {label: raise, reach: {object: box, palms: {left_palm: [0.30, 0.22, 0.10], right_palm: [-0.30, 0.22, 0.10]}}}
     - {label: pre_contact, reach: {object: box, palms: {left_palm: [0.26, 0.0, 0.10], right_palm: [-0.26, 0.0, 0.10]}}}
-    - {label: lower, reach: {object: box, palms: {left_palm: [0.26, 0.0, 0.0], right_palm: [-0.26, 0.0, 0.0]}}}
-    - {label: contact, reach: {object: box, palms: {left_palm: [0.17, 0.0, 0.0], right_palm: [-0.17, 0.0, 0.0]}, tolerance: 0.04}}
+    - {label: lower, reach: {object: box, palms: {left_palm: [0.26, 0.0, 0.0], right_palm: [-0.26, 0.0, 0.0]},
+                             orient: {left_palm: [0.0, 0.0, -90.0], right_palm: [0.0, 0.0, -90.0]}, tolerance: 0.04}}
+    - {label: contact, reach: {object: box, palms: {left_palm: [0.17, 0.0, 0.0], right_palm: [-0.17, 0.0, 0.0]},
+                               orient: {left_palm: [0.0, 0.0, -90.0], right_palm: [0.0, 0.0, -90.0]}, tolerance: 0.04}}
     - {label: grasp, grasp: {left: 1.0, right: 1.0}}
-    - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.15], right_palm: [0.0, 0.0, 0.15]}}}
+    - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.20], right_palm: [0.0, 0.0, 0.20]}}}
     - {label: hold, hold: 1.0}

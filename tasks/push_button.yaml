@@ -68,6 +68,8 @@ examples:
 demo:
   steps:
     - {label: approach, walk_to: {object: panel, pos: [0.15, 0.42], yaw_deg: -90.0}}
+    # The hand rises in front of the panel first, then moves over the button (not past it).
+    - {label: raise, reach: {object: button, palms: {right_palm: [0.05, 0.25, 0.10]}}}
     - {label: pre_contact, reach: {object: button, palms: {right_palm: [0.0, 0.0, 0.12]}}}
     # The palm aims 4.8 cm below where the fully pressed cap stops it: pressed, then blocked.
     - {label: contact, reach: {object: button, palms: {right_palm: [0.0, 0.0, 0.0]}, tolerance: 0.07}}

@@ -18,7 +18,10 @@ actuators:
   - {joints: '.*_(hip_roll|knee)_joint', effort: 139.0, armature: 0.02510192}
   - {joints: '.*_wrist_(pitch|yaw)_joint', effort: 5.0, armature: 0.00425}
   - {joints: '.*_(shoulder_pitch|shoulder_roll|shoulder_yaw|elbow|wrist_roll)_joint', effort: 25.0, armature: 0.00360973}
-# Home pose (rad); joints not listed are 0. HumanoidMimicGen's G1 init_qpos.
+# Home pose (rad); joints not listed are 0. Legs as HumanoidMimicGen's G1 init_qpos; arms as
+# mjlab's home keyframe (forearms down beside the body: in this MJCF a zero elbow holds the
+# forearm level, so HumanoidMimicGen's arm angles would carry the hands out front at 0.88 m,
+# into tables and panels while walking).
 home:
   left_hip_pitch_joint: -0.1
   right_hip_pitch_joint: -0.1
@@ -26,10 +29,12 @@ home:
   right_knee_joint: 0.3
   left_ankle_pitch_joint: -0.2
   right_ankle_pitch_joint: -0.2
-  left_shoulder_pitch_joint: 0.1
-  right_shoulder_pitch_joint: 0.1
-  left_elbow_joint: -0.1
-  right_elbow_joint: -0.1
+  left_shoulder_pitch_joint: 0.2
+  right_shoulder_pitch_joint: 0.2
+  left_shoulder_roll_joint: 0.2
+  right_shoulder_roll_joint: -0.2
+  left_elbow_joint: 1.28
+  right_elbow_joint: 1.28
 # Joint PD gains that hold the home pose in physics (measured: ankles 400/10 and
 # hips/knees 300/10 stand with 0.05 deg tilt and 6 mm drift over 5 s).
 stand_gains:

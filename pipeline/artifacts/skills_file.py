@@ -8,7 +8,8 @@
                  "frame_range": [start, end], "automatic": {boundary: bool},
                  "stance_in_object": [x, y, yaw],  # pelvis in the object's planar frame
                  "ee_poses_in_object": {ee: [[x, y, z, qw, qx, qy, qz], ...]},  # per frame
-                 "ee_poses_in_start_frame": {ee: [...]}}],  # object frame at approach_start
+                 "ee_poses_in_start_frame": {ee: [...]},  # object frame at approach_start
+                 "ee_targets_in_start_frame": {ee: [...]}}],  # commanded poses, same frame
      "dag": {"nodes": [str], "edges": [[before, after]], "groups": [[str]], "order": [str]},
      "object_motion": {object: [[onset, offset], ...]},
      "object_fixture_contact": {"object|fixture": [[onset, offset], ...]}}

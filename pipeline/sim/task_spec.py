@@ -35,7 +35,8 @@ def add_floor(spec: mujoco.MjSpec, friction) -> None:
         width=256,
         height=256,
     )
-    mat = spec.add_material(name="floor_grid", texrepeat=[8, 8], reflectance=0.05)
+    # No reflectance: a mirror floor renders the scene twice (llvmpipe is triangle-bound).
+    mat = spec.add_material(name="floor_grid", texrepeat=[8, 8])
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "floor_grid"
     spec.worldbody.add_geom(
         name="floor",

@@ -56,6 +56,12 @@ def annotate(
             e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end, frozen=True).tolist()
             for e in seg.end_effectors
         }
+        if tl.ee_cmd_pos is not None:
+            doc["ee_targets_in_start_frame"] = {
+                e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end, frozen=True,
+                                   commanded=True).tolist()
+                for e in seg.end_effectors
+            }  # fmt: skip
         skills.append(doc)
     motion = {}
     for o in objects:

@@ -16,20 +16,23 @@ def _quat(rot: np.ndarray) -> np.ndarray:
 
 
 def poses_in_object(
-    tl: Timeline, ee: str, obj: str, start: int, stop: int, frozen: bool = False
+    tl: Timeline, ee: str, obj: str, start: int, stop: int, frozen: bool = False, commanded: bool = False
 ) -> np.ndarray:
     """[stop - start + 1, 7] rows of (x, y, z, qw, qx, qy, qz): ``ee`` in ``obj``'s frame.
 
     ``frozen``: in the object's frame at ``start`` (MimicGen's object-centric transform: a
     new object pose at the skill's start maps the whole segment, the object's own motion
     while it is carried included); otherwise in the object's frame at each frame.
+    ``commanded``: the commanded palm poses (from the actions) instead of the measured ones.
     """
+    pos_src = tl.ee_cmd_pos if commanded else tl.ee_pos
+    rot_src = tl.ee_cmd_rot if commanded else tl.ee_rot
     rows = []
     for k in range(start, stop + 1):
         ref = start if frozen else k
         r_o, p_o = tl.obj_rot[obj][ref], tl.obj_pos[obj][ref]
-        rel_p = r_o.T @ (tl.ee_pos[ee][k] - p_o)
-        rel_r = r_o.T @ tl.ee_rot[ee][k]
+        rel_p = r_o.T @ (pos_src[ee][k] - p_o)
+        rel_r = r_o.T @ rot_src[ee][k]
         rows.append(np.concatenate([rel_p, _quat(rel_r)]))
     return np.array(rows)
 

@@ -38,8 +38,10 @@ class Segment:
 class SegmentParams:
     contact_dist: float  # m
     rest_speed: float  # m/s
-    min_rest: int  # frames of rest that count as "at rest"
+    min_rest: int  # frames of motion that count as setting off
+    walk_speed: float  # m/s pelvis speed above which the robot is walking
     min_gap: int  # frames
+    closing_window: int = 10  # frames over which an approach must close in on the object
 
 
 def _contact_mask(tl: Timeline, skill: SkillSpec, p: SegmentParams) -> np.ndarray:
@@ -56,15 +58,22 @@ def _close_gaps(mask: np.ndarray, min_gap: int) -> np.ndarray:
     return out
 
 
-def _last_rest_end(rest: np.ndarray, min_len: int) -> int | None:
-    """Index of the last frame of the last run of at least ``min_len`` resting frames
-    (slowing down just before contact is not rest)."""
-    end, run = None, 0
-    for i, r in enumerate(rest):
-        run = run + 1 if r else 0
+def _closing(dist: np.ndarray, window: int) -> np.ndarray:
+    """Frames from which the distance to the object shrinks over the next ``window`` frames
+    (net: a hand that first lifts, then closes in, counts; a retreat does not)."""
+    ahead = np.concatenate([dist[window:], np.full(window, dist[-1])])
+    return ahead < dist - 1e-4
+
+
+def _first_move(moving: np.ndarray, min_len: int) -> int | None:
+    """Index of the first frame of the first run of at least ``min_len`` moving frames
+    (a twitch is not a move)."""
+    run = 0
+    for i, m in enumerate(moving):
+        run = run + 1 if m else 0
         if run >= min_len:
-            end = i
-    return end
+            return i - min_len + 1
+    return None
 
 
 def apply_overrides(segments: list[Segment], overrides: dict, where: str) -> None:
@@ -92,6 +101,8 @@ def segment_skills(
     by_name = {s.name: s for s in skills}
     free_from = dict.fromkeys({e for s in skills for e in s.end_effectors}, 0)
     dt = np.diff(tl.t, prepend=tl.t[0] - (tl.t[1] - tl.t[0]))
+    base_speed = np.linalg.norm(np.diff(tl.pelvis_pos[:, :2], axis=0, prepend=tl.pelvis_pos[:1, :2]), axis=1) / dt
+    walking = base_speed >= p.walk_speed  # hands swinging while walking are not approaching
     out = []
     for name in dag.order:
         skill = by_name[name]
@@ -111,9 +122,20 @@ def segment_skills(
         for e in skill.end_effectors:
             # Arm motion, relative to the pelvis: walking carries the hands without approaching.
             speed = np.linalg.norm(np.diff(tl.ee_body[e], axis=0, prepend=tl.ee_body[e][:1]), axis=1) / dt
-            last_rest = _last_rest_end(speed[start : onset + 1] < p.rest_speed, p.min_rest)
-            # The approach starts at the first moving frame after the last rest before onset.
-            approaches.append(start + last_rest + 1 if last_rest is not None else start)
+            closing = _closing(tl.hand_dist[(e, skill.object)], p.closing_window)
+            moving = (speed >= p.rest_speed) & closing & ~walking
+            first = _first_move(moving[start : onset + 1], p.min_rest)
+            # The approach starts where the hand first sets off (a sustained move) after the
+            # previous skill: pauses during the approach (settling) do not restart it.
+            if first is None:
+                approaches.append(start)
+                continue
+            # Back to where the motion began: the speed crosses the threshold a few frames
+            # after a smooth start.
+            i = start + first
+            while i > start and speed[i - 1] > 0.25 * p.rest_speed and not walking[i - 1]:
+                i -= 1
+            approaches.append(i)
         # A multi-hand skill starts when its first hand sets off.
         approach = min(min(approaches), onset)
         out.append(Segment(name, list(skill.end_effectors), skill.object, approach, onset, release, release))

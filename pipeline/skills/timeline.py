@@ -29,6 +29,11 @@ class Timeline:
     obj_rot: dict[str, np.ndarray]  # body -> [N, 3, 3]
     hand_dist: dict[tuple[str, str], np.ndarray]  # (palm site, body) -> [N] min signed distance
     fixture_dist: dict[tuple[str, str], np.ndarray]  # (object, fixture) -> [N]
+    # Commanded palm poses: the upper-body joint targets of /action applied to the measured
+    # state. A press or a squeeze commands the palm deeper than the object lets it go; replaying
+    # these (as MimicGen replays actions) reproduces the force, the measured poses do not.
+    ee_cmd_pos: dict[str, np.ndarray] | None = None
+    ee_cmd_rot: dict[str, np.ndarray] | None = None
 
 
 def _subtree_geoms(model, root: int) -> list[int]:
@@ -94,8 +99,25 @@ def build_timeline(
         hand_dist={(e, o): np.zeros(n) for e in ees for o in objects},
         fixture_dist={(o, f): np.zeros(n) for o in objects for f in fixtures if o != f},
     )  # fmt: skip
+    action = episode.streams.get("/action")
+    if action is not None:
+        from pipeline.control.action import UPPER_BODY_JOINTS
+
+        r = scene.robot
+        upper_adr = np.array([r.qpos_adr[r.joint_names.index(j)] for j in UPPER_BODY_JOINTS])
+        tl.ee_cmd_pos = {e: np.zeros((n, 3)) for e in ees}
+        tl.ee_cmd_rot = {e: np.zeros((n, 3, 3)) for e in ees}
+        cmd_data = mujoco.MjData(model)
     try:
         for k in range(n):
+            if action is not None:
+                i = min(int(np.searchsorted(action.t, stream.t[k] - 1e-9)), len(action.t) - 1)
+                cmd_data.qpos[:] = stream.data[k]
+                cmd_data.qpos[upper_adr] = action.data[i, :17]
+                mujoco.mj_kinematics(model, cmd_data)
+                for e, s in sites.items():
+                    tl.ee_cmd_pos[e][k] = cmd_data.site_xpos[s]
+                    tl.ee_cmd_rot[e][k] = cmd_data.site_xmat[s].reshape(3, 3)
             data.qpos[:] = stream.data[k]
             mujoco.mj_kinematics(model, data)
             pelvis_p, pelvis_r = data.xpos[base], data.xmat[base].reshape(3, 3)

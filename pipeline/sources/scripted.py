@@ -21,7 +21,7 @@ from pipeline.control.ik.solver import PalmTarget
 from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.sim.spatial import quat_yaw, rotate_z
+from pipeline.sim.spatial import euler_deg_quat, quat_yaw, rotate_z
 from pipeline.task.demo import DemoStep
 from pipeline.task.success import SuccessEvaluator
 
@@ -47,6 +47,18 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
         obj = getattr(getattr(step, given[0]), "object", None)
         if obj is not None and obj not in entities:
             raise ConfigError(f"{where}: demo.steps[{i}].{given[0]}.object: unknown entity '{obj}'")
+
+
+def _yaw_matrix(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _euler_matrix(euler_deg) -> np.ndarray:
+    q = euler_deg_quat(euler_deg)
+    m = np.zeros(9)
+    mujoco.mju_quat2Mat(m, q)
+    return m.reshape(3, 3)
 
 
 def _object_frame(env: SimEnv, name: str) -> tuple[np.ndarray, float]:
@@ -112,7 +124,10 @@ def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
         return c.walk_to(float(goal[0]), float(goal[1]), yaw + math.radians(w.yaw_deg), timeout_s=30.0)
     if step.reach is not None:
         pos, yaw = _object_frame(env, step.reach.object)
-        targets = [PalmTarget(site, pos + rotate_z(np.asarray(p, float), yaw))
+        frame = _yaw_matrix(yaw)
+        orient = step.reach.orient or {}
+        targets = [PalmTarget(site, pos + rotate_z(np.asarray(p, float), yaw),
+                              frame @ _euler_matrix(orient[site]) if site in orient else None)
                    for site, p in step.reach.palms.items()]  # fmt: skip
         return c.reach(targets, tolerance=step.reach.tolerance)
     if step.move is not None:
@@ -122,7 +137,8 @@ def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
             measured = env.data.site_xpos[r.palm_site_ids[site.split("_")[0]]]
             return c.palm_targets.get(site, measured)
 
-        targets = [PalmTarget(site, start(site) + np.asarray(d)) for site, d in step.move.palms.items()]
+        targets = [PalmTarget(site, start(site) + np.asarray(d), c.palm_rot_targets.get(site))
+                   for site, d in step.move.palms.items()]  # fmt: skip
         return c.reach(targets, tolerance=step.move.tolerance)
     if step.grasp is not None:
         c.action.grasp[:] = [step.grasp.left, step.grasp.right]

@@ -5,7 +5,8 @@ frame (its position and yaw at the start of the step), so the same script adapts
 sampled layout:
 
 - ``walk_to``: pelvis goal ``pos`` [x, y] and heading ``yaw_deg`` in ``object``'s frame.
-- ``reach``: ``palms`` {site: [x, y, z]} in ``object``'s frame; optional ``tolerance`` (m).
+- ``reach``: ``palms`` {site: [x, y, z]} in ``object``'s frame; optional ``orient`` {site:
+  [rx, ry, rz] deg} palm orientations in that frame, and ``tolerance`` (m).
 - ``move``: ``palms`` {site: [dx, dy, dz]} world offsets from the palms' last targets (lift,
   push; a squeeze stays a squeeze), or from where they are if they had none.
 - ``grasp``: adhesion signals {left, right} in [0, 1].
@@ -31,6 +32,8 @@ class WalkToStep:
 class ReachStep:
     object: str
     palms: dict[str, list[float]]
+    # Optional palm orientations: xyz Euler angles (deg) in the object's planar frame.
+    orient: dict[str, list[float]] | None = None
     # Accepted palm error (m); None: the facade's. A contact target inside an object is
     # blocked by it on purpose (a press, a squeeze): give the depth here.
     tolerance: float | None = None

@@ -21,3 +21,5 @@ follow:
   max_ik_error: 0.05
 contact_bodies: [left_wrist_yaw_link, right_wrist_yaw_link, left_wrist_pitch_link, right_wrist_pitch_link,
                  left_wrist_roll_link, right_wrist_roll_link]
+carry_contact_bodies: [left_elbow_link, right_elbow_link, left_shoulder_yaw_link, right_shoulder_yaw_link,
+                       left_shoulder_roll_link, right_shoulder_roll_link]

@@ -44,3 +44,5 @@ class FacadeConfig:
     # Robot bodies allowed to touch task entities (the hands); any other robot-entity contact
     # ends a motion as "collided".
     contact_bodies: list[str] = MISSING
+    # While a hand grasps, these may touch task objects too (a carried box rests on them).
+    carry_contact_bodies: list[str] = MISSING

@@ -58,11 +58,18 @@ class WholeBodyController:
         self._contact_ok = {
             mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.contact_bodies
         }
+        self._carry_ok = {
+            mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.carry_contact_bodies
+        }
         self._entity_bodies = {b for e in self.scene.entities.values() for b in e.subtree_body_ids}
+        self._object_bodies = {
+            b for e in self.scene.entities.values() if e.free_qpos_adr is not None for b in e.subtree_body_ids
+        }
         self.on_tick: list[Callable[[SimEnv], None]] = []
         # The last commanded palm targets (world): a squeeze stays a squeeze when a
         # following motion is given relative to them.
         self.palm_targets: dict[str, np.ndarray] = {}
+        self.palm_rot_targets: dict[str, np.ndarray] = {}
         self.reset()
 
     @property
@@ -75,7 +82,7 @@ class WholeBodyController:
     def reset(self) -> None:
         """Stand where the robot is, holding its current upper-body pose."""
         r, d = self.scene.robot, self.env.data
-        self.palm_targets = {}
+        self.palm_targets, self.palm_rot_targets = {}, {}
         self.loco.reset(self.env)
         self.action = HybridAction(
             upper_body=d.qpos[r.qpos_adr][self._upper_idx].copy(),
@@ -110,12 +117,16 @@ class WholeBodyController:
     def _unexpected_contact(self) -> str:
         m, d = self.scene.model, self.env.data
         robot = set(self.scene.robot.body_ids.tolist())
+        carrying = bool(np.any(self.action.grasp > 0))
         for i in range(d.ncon):
             c = d.contact[i]
             b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
             for rb, eb in ((b1, b2), (b2, b1)):
-                if rb in robot and eb in self._entity_bodies and rb not in self._contact_ok:
-                    return f"{m.body(rb).name} touched {m.body(eb).name}"
+                if rb not in robot or eb not in self._entity_bodies or rb in self._contact_ok:
+                    continue
+                if carrying and eb in self._object_bodies and rb in self._carry_ok:
+                    continue  # a carried object rests on the forearms
+                return f"{m.body(rb).name} touched {m.body(eb).name}"
         return ""
 
     def _run(
@@ -203,6 +214,8 @@ class WholeBodyController:
         tol = rc.tolerance if tolerance is None else tolerance
         for t in targets:
             self.palm_targets[t.site] = np.asarray(t.pos, float).copy()
+            if t.rot is not None:
+                self.palm_rot_targets[t.site] = np.asarray(t.rot, float).copy()
         palms = self.env.data.site_xpos
         aims = [PalmTarget(t.site, np.asarray(t.pos, float).copy(), t.rot) for t in targets]
         total, sets, errors = 0.0, [], {}

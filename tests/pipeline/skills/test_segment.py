@@ -10,7 +10,7 @@ from pipeline.skills.segment import SegmentParams, apply_overrides, segment_skil
 from pipeline.skills.timeline import Timeline
 from pipeline.task.schema import SkillSpec
 
-P = SegmentParams(contact_dist=0.01, rest_speed=0.02, min_rest=5, min_gap=2)
+P = SegmentParams(contact_dist=0.01, rest_speed=0.02, min_rest=5, min_gap=2, walk_speed=0.05)
 
 
 def timeline(n: int, palms: dict[str, list[tuple[int, int, int]]]) -> Timeline:
@@ -24,12 +24,21 @@ def timeline(n: int, palms: dict[str, list[tuple[int, int, int]]]) -> Timeline:
         pos = np.zeros((n, 3))
         d = np.full(n, 0.3)
         x = 0.0
+        gap = 0.2
         for k in range(n):
-            moving = any(a <= k < o or r < k <= r + 10 for a, o, r in phases)
+            approaching = any(a <= k < o for a, o, r in phases)
+            retreating = any(r < k <= r + 10 for a, o, r in phases)
             touching = any(o <= k <= r for _, o, r in phases)
-            x += 0.01 if moving else 0.0
+            x += 0.01 if approaching or retreating else 0.0
             pos[k] = [x, 0.0, 0.0]
-            d[k] = 0.0 if touching else 0.2
+            if touching:
+                gap = 0.0
+            elif approaching:
+                a, o = next((a, o) for a, o, r in phases if a <= k < o)
+                gap = 0.02 + 0.17 * (o - k) / (o - a)  # closing in on the box
+            elif retreating:
+                gap = min(0.2, gap + 0.02)
+            d[k] = gap
         ee_pos[name], dist[(name, "box")] = pos, d
     rot = np.tile(np.eye(3), (n, 1, 1))
     return Timeline(t, ee_pos, {e: rot for e in palms}, ee_pos, np.zeros((n, 3)), rot,

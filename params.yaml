@@ -310,11 +310,11 @@ task:
           left_palm:
           - 0.0
           - 0.0
-          - 0.2
+          - 0.25
           right_palm:
           - 0.0
           - 0.0
-          - 0.2
+          - 0.25
     - label: hold
       hold: 1.0
 robot:
@@ -640,14 +640,14 @@ generate_demos:
   num_workers: 1
   shard: 0
   num_shards: 1
-  motion_noise: 0.02
+  motion_noise: 0.01
   init_noise:
     joint: 0.02
     base_xy: 0.03
     base_yaw_deg: 3.0
   collision_check: true
   locomotion_interleaving: true
-  track_orientation: false
+  track_orientation: true
   settle_s: 0.5
   walk_timeout_s: 30.0
   keep_rejected: false

@@ -46,7 +46,9 @@ def build_runner(cfg: RootConfig, skills_path: str, source_path: str) -> TrialRu
         from pipeline.control.collision.checker import CollisionChecker
 
         entities = {n: e.subtree_body_ids for n, e in scene.entities.items()}
-        checker = CollisionChecker(scene.model, scene.robot.body_ids, cfg.control.collision, entities, env.data)
+        # The walk slides the current pose along the path: only the world can collide with it.
+        world_only = dataclasses.replace(cfg.control.collision, self_collision=False)
+        checker = CollisionChecker(scene.model, scene.robot.body_ids, world_only, entities, env.data)
     return TrialRunner(env, cfg, cfg.generate_demos, plans_from_skills(doc), dag,
                        source.streams["/action"], cfg.sim.state_hz, checker)  # fmt: skip
 

@@ -85,5 +85,5 @@ demo:
     - {label: contact, reach: {object: box, palms: {left_palm: [0.17, 0.0, 0.0], right_palm: [-0.17, 0.0, 0.0]},
                                orient: {left_palm: [0.0, 0.0, -90.0], right_palm: [0.0, 0.0, -90.0]}, tolerance: 0.04}}
     - {label: grasp, grasp: {left: 1.0, right: 1.0}}
-    - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.20], right_palm: [0.0, 0.0, 0.20]}}}
+    - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.25], right_palm: [0.0, 0.0, 0.25]}}}
     - {label: hold, hold: 1.0}

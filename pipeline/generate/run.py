@@ -19,7 +19,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from pipeline.artifacts.atomic import atomic_path, remove_path, write_json_atomic
+from pipeline.artifacts.atomic import remove_path, write_json_atomic
 from pipeline.generate.seeds import shard_trials
 from pipeline.generate.trial import TrialResult, TrialRunner
 
@@ -36,6 +36,8 @@ def prepare_trials_dir(trials: Path, digest: str) -> None:
     if trials.exists() and (not marker.exists() or json.loads(marker.read_text()).get("digest") != digest):
         remove_path(trials)
     trials.mkdir(parents=True, exist_ok=True)
+    for stale in trials.glob(".*.tmp-*"):  # left by a killed run
+        remove_path(stale)
     if not marker.exists():
         write_json_atomic(marker, {"digest": digest})
 
@@ -59,8 +61,7 @@ def load_results(trials: Path) -> dict[int, TrialResult]:
 def _run_one(runner: TrialRunner, trials: Path, i: int, keep_rejected: bool) -> TrialResult:
     t0 = time.perf_counter()
     physics0 = runner.env.physics_wall_s
-    with atomic_path(trial_mcap(trials, i)) as tmp:
-        result = runner.run(i, tmp)
+    result = runner.run(i, trial_mcap(trials, i))  # the episode writer is atomic itself
     if not (result.accepted or keep_rejected):
         trial_mcap(trials, i).unlink()
     result.physics_wall_s = runner.env.physics_wall_s - physics0

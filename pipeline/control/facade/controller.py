@@ -274,9 +274,13 @@ class WholeBodyController:
                     return MotionResult(UNREACHABLE, sol.reason, details={"step": k, "tried": sol.tried})
                 joint_set = sol.joint_set
             worst = max(sol.position_errors.values(), default=0.0)
-            if worst > rf.max_ik_error:
-                return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with {joint_set}",
-                                    details={"step": k, "joint_set": joint_set})  # fmt: skip
+            if worst > rf.max_ik_error:  # the set that sufficed so far does not: escalate
+                sol = self.ik.solve(plan, targets(k))
+                worst = max(sol.position_errors.values(), default=0.0)
+                if not sol.success and worst > rf.max_ik_error:
+                    return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with every joint set",
+                                        details={"step": k, "joint_set": joint_set})  # fmt: skip
+                joint_set = sol.joint_set
             plan = sol.qpos
             upper = plan[r.qpos_adr][self._upper_idx]
             self.action.upper_body = upper + (noise() if noise is not None else 0.0)

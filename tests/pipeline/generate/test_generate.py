@@ -1,0 +1,108 @@
+"""Demo generation: determinism across workers, resume after SIGKILL, ablation switches,
+failure reasons, and the dataset (LeRobot round trip)."""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from pipeline.artifacts.mcap_episode import read_episode
+from pipeline.artifacts.paths import ArtifactPaths
+from pipeline.generate.run import load_results, prepare_trials_dir, run_trials, trial_mcap
+from stages import annotate_skills, generate_demos, source_demo
+from tests.conftest import copy_project, load_config, run_in
+
+TASK = "push_button"
+
+
+@pytest.fixture(scope="module")
+def annotated(tmp_path_factory):
+    """A scratch artifacts root with push_button's source demo and its annotation."""
+    root = tmp_path_factory.mktemp("artifacts")
+    cfg = load_config(f"task={TASK}", "profile=smoke")
+    paths = ArtifactPaths(root, TASK)
+    source_demo.run(cfg, paths)
+    annotate_skills.run(cfg, paths)
+    return root
+
+
+def _run(annotated, tmp_path, *overrides, trials=3):
+    cfg = load_config(f"task={TASK}", "profile=smoke", f"generate_demos.max_trials={trials}",
+                      f"generate_demos.num_demos={trials}", *overrides)
+    paths = ArtifactPaths(annotated, TASK)
+    out = tmp_path / "trials"
+    prepare_trials_dir(out, "test")
+    make = functools.partial(generate_demos.build_runner, cfg, str(paths.annotate_skills.skills),
+                             str(paths.annotate_skills.episode))  # fmt: skip
+    return run_trials(make, out, cfg.generate_demos), out
+
+
+def test_trials_are_the_same_whatever_the_worker_count(annotated, tmp_path):
+    one, dir1 = _run(annotated, tmp_path / "w1", "generate_demos.keep_rejected=true", trials=2)
+    two, dir2 = _run(annotated, tmp_path / "w2", "generate_demos.keep_rejected=true",
+                     "generate_demos.num_workers=2", trials=2)
+    assert sorted(one) == sorted(two) == [0, 1]
+    for i in one:
+        assert (one[i].accepted, one[i].reason, one[i].seed) == (two[i].accepted, two[i].reason, two[i].seed)
+        a = read_episode(trial_mcap(dir1, i)).streams["/state/qpos"].data
+        b = read_episode(trial_mcap(dir2, i)).streams["/state/qpos"].data
+        assert np.array_equal(a, b)
+    assert any(r.accepted for r in one.values())
+
+
+def test_ablations_change_behaviour_and_failures_are_named(annotated, tmp_path):
+    base, d0 = _run(annotated, tmp_path / "base", "generate_demos.keep_rejected=true", trials=1)
+    quiet, d1 = _run(annotated, tmp_path / "quiet", "generate_demos.keep_rejected=true",
+                     "generate_demos.motion_noise=0.0", trials=1)
+    still, d2 = _run(annotated, tmp_path / "still", "generate_demos.keep_rejected=true",
+                     "generate_demos.init_noise.joint=0.0", "generate_demos.init_noise.base_xy=0.0",
+                     "generate_demos.init_noise.base_yaw_deg=0.0", trials=1)  # fmt: skip
+    q = [read_episode(trial_mcap(d, 0)).streams["/state/qpos"].data for d in (d0, d1, d2)]
+    assert not np.array_equal(q[0][-1], q[1][-1]), "motion noise off changes the motion"
+    assert not np.array_equal(q[0][0], q[2][0]), "initial-state noise off changes the start"
+    stay, _ = _run(annotated, tmp_path / "stay", "generate_demos.locomotion_interleaving=false", trials=1)
+    assert not stay[0].accepted and stay[0].reason in ("ik_infeasible", "predicate_false")
+    assert stay[0].detail or stay[0].reason == "predicate_false"
+    cfg = load_config(f"task={TASK}", "profile=smoke", "generate_demos.collision_check=false")
+    paths = ArtifactPaths(annotated, TASK)
+    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+    assert runner.checker is None
+
+
+def test_resume_after_sigkill_keeps_every_episode_once(tmp_path):
+    project = copy_project(tmp_path / "project")
+    args = [sys.executable, "-m", "stages.{}", f"task={TASK}", "profile=smoke"]
+    for stage in ("source_demo", "annotate_skills"):
+        run_in(project, *[a.format(stage) for a in args], check=True)
+    gen = [a.format("generate_demos") for a in args] + ["generate_demos.num_demos=3", "generate_demos.max_trials=6"]
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    trials = project / "artifacts" / TASK / "generate_demos" / "trials"
+    proc = subprocess.Popen(gen, cwd=project, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 240
+    while time.time() < deadline and len(list(trials.glob("trial_*.json"))) < 1:
+        time.sleep(0.2)
+    time.sleep(0.5)  # in the middle of the next trial
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    before = {p.name for p in trials.glob("trial_*.json")}
+    assert before, "no trial finished before the kill"
+    run_in(project, *gen, check=True)
+    results = load_results(trials)
+    accepted = sorted(i for i, r in results.items() if r.accepted)
+    stats = json.loads((project / "artifacts" / TASK / "generate_demos" / "stats.json").read_text())
+    assert stats["accepted"] == 3 == len(list((project / "artifacts" / TASK / "generate_demos" / "episodes").glob("*.mcap")))
+    assert len(accepted) >= 3 and before <= {p.name for p in trials.glob("trial_*.json")}
+    assert not list(trials.glob(".*tmp*")), "no temp files survive"
+    from pipeline.artifacts.lerobot_io import open_lerobot_dataset
+
+    ds = open_lerobot_dataset(project / "artifacts" / TASK / "generate_demos" / "lerobot")
+    assert ds.meta.total_episodes == 3
+    assert ds[0]["action"].shape[0] == 23 and ds[0]["observation.images.ego"].shape[0] == 3

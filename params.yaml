@@ -185,6 +185,13 @@ task:
       pos:
       - 1.2
       - 0.0
+      joints:
+        left_shoulder_pitch_joint: 0.1
+        right_shoulder_pitch_joint: 0.1
+        left_shoulder_roll_joint: 0.0
+        right_shoulder_roll_joint: 0.0
+        left_elbow_joint: -0.1
+        right_elbow_joint: -0.1
     objects:
       box:
         pos:

@@ -67,8 +67,15 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     chosen, considered = select_accepted(results, gen.num_demos)
     scene = build_scene(cfg.robot, cfg.task, cfg.sim)
     render = write_dataset(
-        SimEnv(scene), [trial_mcap(out.trials, i) for i in chosen], out.episodes, out.episode, out.dataset,
-        paths.dataset_repo_id("generate_demos"), gen.render, cfg.sim.dataset_hz, cfg.task.prompts,
+        SimEnv(scene),
+        [trial_mcap(out.trials, i) for i in chosen],
+        out.episodes,
+        out.episode,
+        out.dataset,
+        paths.dataset_repo_id("generate_demos"),
+        gen.render,
+        cfg.sim.dataset_hz,
+        cfg.task.prompts,
     )
     trials = [results[i] for i in considered]
     reasons = Counter(r.reason for r in trials if not r.accepted)
@@ -91,10 +98,14 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         "ablations": {k: shaping[k] for k in ("motion_noise", "collision_check", "locomotion_interleaving")}
         | {"init_noise": shaping["init_noise"]},
     })  # fmt: skip
-    rows = ["trial,accepted,sim_s,reason"] + [f"{r.trial},{int(r.accepted)},{r.sim_s:.2f},{r.reason}" for r in trials]
+    rows = ["trial,accepted,sim_s,reason"] + [
+        f"{r.trial},{int(r.accepted)},{r.sim_s:.2f},{r.reason}" for r in trials
+    ]
     write_text_atomic(out.plots, "\n".join(rows) + "\n")
-    print(f"generate_demos {cfg.task.name}: {len(chosen)}/{gen.num_demos} accepted in {len(trials)} trials "
-          f"({dict(reasons)})")
+    print(
+        f"generate_demos {cfg.task.name}: {len(chosen)}/{gen.num_demos} accepted in {len(trials)} trials "
+        f"({dict(reasons)})"
+    )
 
 
 if __name__ == "__main__":

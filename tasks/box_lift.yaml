@@ -59,7 +59,7 @@ success:
 examples:
   - name: lifted_in_front_of_robot
     success: true
-    robot: {pos: [1.2, 0.0]}
+    robot: {pos: [1.2, 0.0], joints: {left_shoulder_pitch_joint: 0.1, right_shoulder_pitch_joint: 0.1, left_shoulder_roll_joint: 0.0, right_shoulder_roll_joint: 0.0, left_elbow_joint: -0.1, right_elbow_joint: -0.1}}  # forearms level, hands out front
     objects: {box: {pos: [1.7, 0.0, 1.0], yaw_deg: 90.0}}
   - name: resting_on_table  # 0.5 mm into the top: touching, not lifted
     success: false

@@ -65,7 +65,7 @@ success:
 examples:
   - name: held_above_table
     success: true
-    robot: {pos: [1.3, 0.0], joints: {right_shoulder_pitch_joint: -0.5}}
+    robot: {pos: [1.3, 0.0], joints: {right_shoulder_pitch_joint: -0.5, right_shoulder_roll_joint: 0.0, right_elbow_joint: -0.1}}  # forearm level
     objects: {drill: {relative_to: right_palm, pos: [0.0, 0.0, 0.0]}}
   - name: on_table  # bottom 0.5 mm into the top
     success: false

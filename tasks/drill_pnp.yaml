@@ -92,5 +92,5 @@ examples:
     objects: {drill: {pos: [0.0, 1.1, 0.839], euler_deg: [25.0, 0.0, 90.0]}}
   - name: placed_hand_still_near  # right palm 7 cm from the drill origin
     success: false
-    robot: {pos: [0.0, 0.55], yaw_deg: 90.0}
+    robot: {pos: [0.0, 0.55], yaw_deg: 90.0, joints: {left_shoulder_pitch_joint: 0.1, right_shoulder_pitch_joint: 0.1, left_shoulder_roll_joint: 0.0, right_shoulder_roll_joint: 0.0, left_elbow_joint: -0.1, right_elbow_joint: -0.1}}  # forearms level
     objects: {drill: {pos: [0.156, 0.87, 0.838], yaw_deg: 90.0}}

@@ -51,8 +51,14 @@ def commit(repo: Path, message: str) -> None:
 
 def test_repro_then_noop(repo):
     first = run_in(repo, DVC, "repro", check=True)
-    assert ran(first) == {"fetch_model", "scene_check", "render_dataset", "source_demo", "annotate_skills",
-                          "generate_demos"}
+    assert ran(first) == {
+        "fetch_model",
+        "scene_check",
+        "render_dataset",
+        "source_demo",
+        "annotate_skills",
+        "generate_demos",
+    }
     stats = json.loads((repo / "artifacts/box_lift/generate_demos/stats.json").read_text())
     assert stats["accepted"] == stats["requested"] == 2
     metrics = json.loads((repo / "artifacts/box_lift/scene_check/metrics.json").read_text())

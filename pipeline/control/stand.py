@@ -43,12 +43,13 @@ def run_stand(
 ) -> StandResult:
     """Hold the pose the env was reset to for ``duration_s`` of physics.
 
-    PD torques are updated at ``sim.control_hz``, state recorded at ``sim.state_hz`` and the
-    action at ``sim.dataset_hz``. ``on_state(env)`` is called at the state rate.
+    PD torques are updated every physics step (like a motor driver's loop: sampled at
+    ``sim.control_hz`` the lightly damped arm joints oscillate), state recorded at
+    ``sim.state_hz`` and the action at ``sim.dataset_hz``. ``on_state(env)`` is called at the
+    state rate.
     """
     sim, r = env.scene.sim_cfg, env.scene.robot
     n_phys = round(duration_s * sim.physics_hz)
-    ctrl_every = max(1, sim.physics_hz // sim.control_hz)
     state_every = max(1, sim.physics_hz // sim.state_hz)
     action_every = max(1, sim.physics_hz // sim.dataset_hz)
     q_target = env.data.qpos[r.qpos_adr].copy()
@@ -73,8 +74,7 @@ def run_stand(
             recorder.record_action(action)
         if k == n_phys:
             break
-        if k % ctrl_every == 0:
-            pd.apply(env.data, q_target)
+        pd.apply(env.data, q_target)
         env.step()
     drift = float(np.linalg.norm(env.data.qpos[a : a + 2] - start_xy))
     return StandResult(fell_at is None, duration_s, float(min_h), float(max_tilt), drift, fell_at, trace)

@@ -23,11 +23,15 @@ class SkillPlan:
 def plans_from_skills(doc: dict) -> dict[str, SkillPlan]:
     return {
         s["name"]: SkillPlan(
-            name=s["name"], object=s["object"], end_effectors=list(s["end_effectors"]),
+            name=s["name"],
+            object=s["object"],
+            end_effectors=list(s["end_effectors"]),
             stance=np.asarray(s["stance_in_object"], float),
             # Commanded palm poses where the source has them (a press keeps its force).
-            poses={e: np.asarray(p, float)
-                   for e, p in s.get("ee_targets_in_start_frame", s["ee_poses_in_start_frame"]).items()},
+            poses={
+                e: np.asarray(p, float)
+                for e, p in s.get("ee_targets_in_start_frame", s["ee_poses_in_start_frame"]).items()
+            },
             frames=(int(s["frame_range"][0]), int(s["frame_range"][1])),
         )  # fmt: skip
         for s in doc["skills"]

@@ -19,17 +19,27 @@ from pipeline.sim.env import SimEnv
 from pipeline.sim.replay import replay_frames
 
 
-def write_dataset(env: SimEnv, sources: list[Path], episodes_dir: Path, episode_path, dataset: Path,
-                  repo_id: str, render, rate_hz: float, prompts: list[str]) -> dict:
+def write_dataset(
+    env: SimEnv,
+    sources: list[Path],
+    episodes_dir: Path,
+    episode_path,
+    dataset: Path,
+    repo_id: str,
+    render,
+    rate_hz: float,
+    prompts: list[str],
+) -> dict:
     """Render every source episode, write it with frames and add it to the LeRobot dataset.
     Returns rendering statistics."""
     shape = (render.image_height, render.image_width)
     features = features_for(state_names(env.scene.robot.joint_names), ACTION_NAMES,
                             dict.fromkeys(render.cameras, shape), video=render.use_videos)  # fmt: skip
     frames_total, render_s = 0, 0.0
-    with atomic_path(episodes_dir) as tmp_dir, LeRobotWriter(
-        dataset, repo_id, int(rate_hz), features, use_videos=render.use_videos
-    ) as writer:
+    with (
+        atomic_path(episodes_dir) as tmp_dir,
+        LeRobotWriter(dataset, repo_id, int(rate_hz), features, use_videos=render.use_videos) as writer,
+    ):
         tmp_dir.mkdir(parents=True)
         for k, src in enumerate(tqdm(sources, desc="render demos", unit="ep")):
             episode = read_episode(src)

@@ -59,7 +59,8 @@ class WholeBodyController:
             mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.contact_bodies
         }
         self._carry_ok = {
-            mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.carry_contact_bodies
+            mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b)
+            for b in self.cfg.carry_contact_bodies
         }
         self._entity_bodies = {b for e in self.scene.entities.values() for b in e.subtree_body_ids}
         self._object_bodies = {

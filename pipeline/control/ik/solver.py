@@ -72,8 +72,9 @@ class WholeBodyIK:
                 pts.append((T[:3, :3] @ np.array([sx * hx, sy * hy, 0.0]) + T[:3, 3])[:2])
         return _convex_hull(pts)[::-1]  # placo wants the polygon clockwise
 
-    def _attempt(self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet,
-                 iterations: int | None = None):
+    def _attempt(
+        self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet, iterations: int | None = None
+    ):
         placo, cfg, robot = self._placo, self.cfg, self.robot
         self.map.to_placo(qpos)
         solver = placo.KinematicsSolver(robot)

@@ -182,8 +182,10 @@ def test_arm_through_the_table_is_flagged_with_the_pair(world):
 def test_shrinking_the_palm_lets_it_rest_on_the_box(world):
     scene, env, checker = world
     box_top = env.data.xpos[scene.entities["box"].body_id][2] + 0.1
-    # Right hand over the box; lift the robot until the hand capsule is 3 mm above the lid.
-    q = _pose(scene, env, [1.75 - 0.31, 0.139, scene.robot.stand_base_z], {})
+    # Right forearm held level, hand over the box; lift the robot until the hand capsule is
+    # 3 mm above the lid.
+    level = {"right_shoulder_pitch_joint": 0.1, "right_shoulder_roll_joint": 0.0, "right_elbow_joint": -0.1}
+    q = _pose(scene, env, [1.75 - 0.31, 0.139, scene.robot.stand_base_z], level)
     data = mujoco.MjData(scene.model)
     data.qpos[:] = q
     mujoco.mj_kinematics(scene.model, data)

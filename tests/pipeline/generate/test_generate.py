@@ -35,8 +35,13 @@ def annotated(tmp_path_factory):
 
 
 def _run(annotated, tmp_path, *overrides, trials=3):
-    cfg = load_config(f"task={TASK}", "profile=smoke", f"generate_demos.max_trials={trials}",
-                      f"generate_demos.num_demos={trials}", *overrides)
+    cfg = load_config(
+        f"task={TASK}",
+        "profile=smoke",
+        f"generate_demos.max_trials={trials}",
+        f"generate_demos.num_demos={trials}",
+        *overrides,
+    )
     paths = ArtifactPaths(annotated, TASK)
     out = tmp_path / "trials"
     prepare_trials_dir(out, "test")
@@ -47,8 +52,13 @@ def _run(annotated, tmp_path, *overrides, trials=3):
 
 def test_trials_are_the_same_whatever_the_worker_count(annotated, tmp_path):
     one, dir1 = _run(annotated, tmp_path / "w1", "generate_demos.keep_rejected=true", trials=2)
-    two, dir2 = _run(annotated, tmp_path / "w2", "generate_demos.keep_rejected=true",
-                     "generate_demos.num_workers=2", trials=2)
+    two, dir2 = _run(
+        annotated,
+        tmp_path / "w2",
+        "generate_demos.keep_rejected=true",
+        "generate_demos.num_workers=2",
+        trials=2,
+    )
     assert sorted(one) == sorted(two) == [0, 1]
     for i in one:
         assert (one[i].accepted, one[i].reason, one[i].seed) == (two[i].accepted, two[i].reason, two[i].seed)
@@ -60,8 +70,13 @@ def test_trials_are_the_same_whatever_the_worker_count(annotated, tmp_path):
 
 def test_ablations_change_behaviour_and_failures_are_named(annotated, tmp_path):
     base, d0 = _run(annotated, tmp_path / "base", "generate_demos.keep_rejected=true", trials=1)
-    quiet, d1 = _run(annotated, tmp_path / "quiet", "generate_demos.keep_rejected=true",
-                     "generate_demos.motion_noise=0.0", trials=1)
+    quiet, d1 = _run(
+        annotated,
+        tmp_path / "quiet",
+        "generate_demos.keep_rejected=true",
+        "generate_demos.motion_noise=0.0",
+        trials=1,
+    )
     still, d2 = _run(annotated, tmp_path / "still", "generate_demos.keep_rejected=true",
                      "generate_demos.init_noise.joint=0.0", "generate_demos.init_noise.base_xy=0.0",
                      "generate_demos.init_noise.base_yaw_deg=0.0", trials=1)  # fmt: skip
@@ -73,7 +88,9 @@ def test_ablations_change_behaviour_and_failures_are_named(annotated, tmp_path):
     assert stay[0].detail or stay[0].reason == "predicate_false"
     cfg = load_config(f"task={TASK}", "profile=smoke", "generate_demos.collision_check=false")
     paths = ArtifactPaths(annotated, TASK)
-    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+    runner = generate_demos.build_runner(
+        cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode)
+    )
     assert runner.checker is None
 
 
@@ -82,7 +99,10 @@ def test_resume_after_sigkill_keeps_every_episode_once(tmp_path):
     args = [sys.executable, "-m", "stages.{}", f"task={TASK}", "profile=smoke"]
     for stage in ("source_demo", "annotate_skills"):
         run_in(project, *[a.format(stage) for a in args], check=True)
-    gen = [a.format("generate_demos") for a in args] + ["generate_demos.num_demos=3", "generate_demos.max_trials=6"]
+    gen = [a.format("generate_demos") for a in args] + [
+        "generate_demos.num_demos=3",
+        "generate_demos.max_trials=6",
+    ]
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     trials = project / "artifacts" / TASK / "generate_demos" / "trials"
     proc = subprocess.Popen(gen, cwd=project, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -98,7 +118,11 @@ def test_resume_after_sigkill_keeps_every_episode_once(tmp_path):
     results = load_results(trials)
     accepted = sorted(i for i, r in results.items() if r.accepted)
     stats = json.loads((project / "artifacts" / TASK / "generate_demos" / "stats.json").read_text())
-    assert stats["accepted"] == 3 == len(list((project / "artifacts" / TASK / "generate_demos" / "episodes").glob("*.mcap")))
+    assert (
+        stats["accepted"]
+        == 3
+        == len(list((project / "artifacts" / TASK / "generate_demos" / "episodes").glob("*.mcap")))
+    )
     assert len(accepted) >= 3 and before <= {p.name for p in trials.glob("trial_*.json")}
     assert not list(trials.glob(".*tmp*")), "no temp files survive"
     from pipeline.artifacts.lerobot_io import open_lerobot_dataset

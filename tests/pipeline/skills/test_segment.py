@@ -41,8 +41,18 @@ def timeline(n: int, palms: dict[str, list[tuple[int, int, int]]]) -> Timeline:
             d[k] = gap
         ee_pos[name], dist[(name, "box")] = pos, d
     rot = np.tile(np.eye(3), (n, 1, 1))
-    return Timeline(t, ee_pos, {e: rot for e in palms}, ee_pos, np.zeros((n, 3)), rot,
-                    {"box": np.zeros((n, 3))}, {"box": rot}, dist, {})
+    return Timeline(
+        t,
+        ee_pos,
+        {e: rot for e in palms},
+        ee_pos,
+        np.zeros((n, 3)),
+        rot,
+        {"box": np.zeros((n, 3))},
+        {"box": rot},
+        dist,
+        {},
+    )
 
 
 def test_recovers_known_boundaries_for_a_bimanual_skill():

@@ -76,7 +76,9 @@ def test_repro_then_noop(repo):
 
 def test_conf_change_reruns_only_the_stages_that_read_it(repo):
     smoke = repo / "conf/profile/smoke.yaml"
-    smoke.write_text(smoke.read_text().replace("image_height: 64", "image_height: 48"))
+    text = smoke.read_text()
+    assert "render_dataset:\n  image_height: 64" in text
+    smoke.write_text(text.replace("render_dataset:\n  image_height: 64", "render_dataset:\n  image_height: 48"))
     run_in(repo, PY, "scripts/compose_params.py", "profile=smoke", check=True)
     proc = run_in(repo, DVC, "repro", check=True)
     assert ran(proc) == {"render_dataset"}
@@ -104,6 +106,8 @@ def test_exp_run_set_param_profile(repo):
         "scene_check.episodes=1",
         "-S",
         "scene_check.duration_s=0.5",
+        "-S",
+        "generate_demos.num_demos=1",
         check=True,
     )
     assert "scene_check" in ran(proc)

@@ -33,7 +33,7 @@ def plans_from_skills(doc: dict) -> dict[str, SkillPlan]:
                 for e, p in s.get("ee_targets_in_start_frame", s["ee_poses_in_start_frame"]).items()
             },
             frames=(int(s["frame_range"][0]), int(s["frame_range"][1])),
-        )  # fmt: skip
+        )
         for s in doc["skills"]
     }
 

@@ -69,15 +69,15 @@ def test_trials_are_the_same_whatever_the_worker_count(annotated, tmp_path):
 
 
 def test_ablations_change_behaviour_and_failures_are_named(annotated, tmp_path):
-    base, d0 = _run(annotated, tmp_path / "base", "generate_demos.keep_rejected=true", trials=1)
-    quiet, d1 = _run(
+    _base, d0 = _run(annotated, tmp_path / "base", "generate_demos.keep_rejected=true", trials=1)
+    _quiet, d1 = _run(
         annotated,
         tmp_path / "quiet",
         "generate_demos.keep_rejected=true",
         "generate_demos.motion_noise=0.0",
         trials=1,
     )
-    still, d2 = _run(annotated, tmp_path / "still", "generate_demos.keep_rejected=true",
+    _still, d2 = _run(annotated, tmp_path / "still", "generate_demos.keep_rejected=true",
                      "generate_demos.init_noise.joint=0.0", "generate_demos.init_noise.base_xy=0.0",
                      "generate_demos.init_noise.base_yaw_deg=0.0", trials=1)  # fmt: skip
     q = [read_episode(trial_mcap(d, 0)).streams["/state/qpos"].data for d in (d0, d1, d2)]

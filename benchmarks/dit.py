@@ -49,8 +49,7 @@ def _model(tc, corpus, keyactions, steps: int, seed: int):
     enc = make_text_encoder(tc.text.encoder, tc.text.dim)
     basis = basis_points(tc.bps.points, tc.bps.radius, tc.bps.seed)
     ctx = {
-        n: TaskContext(n, td.prompts, enc.encode(td.prompts), bps_encode(td.shape, basis))
-        for n, td in corpus.items()
+        n: TaskContext(n, td.prompts, enc.encode(td.prompts), bps_encode(td.shape, basis)) for n, td in corpus.items()
     }
     like = next(iter(corpus.values())).train[0]
     shape = DitShape(samples[0].x.shape[1], tc.window.keys, tc.text.dim, tc.bps.points)
@@ -82,9 +81,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="smoke", help="model sizes and sampler steps from this profile")
     parser.add_argument("--steps", type=int, default=300, help="training steps of each model")
-    parser.add_argument(
-        "--tasks", nargs="+", default=None, help="scene_check tasks (default: config sources)"
-    )
+    parser.add_argument("--tasks", nargs="+", default=None, help="scene_check tasks (default: config sources)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "dit.json"))
     args = parser.parse_args()
     torch.set_num_threads(1)

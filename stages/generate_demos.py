@@ -59,8 +59,10 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     source = require_file(paths.annotate_skills.episode, "annotated source demo (run annotate_skills)")
     shaping = {k: v for k, v in dataclasses.asdict(gen).items() if k not in NOT_SHAPING}
     full = OmegaConf.to_container(OmegaConf.structured(cfg))
+    model_hash = build_scene(cfg.robot, cfg.task, cfg.sim).model_hash
+    skills_hash = hashlib.sha256(skills.read_bytes()).hexdigest()
     digest = config_digest({"generate": shaping, **{k: full[k] for k in ("task", "robot", "sim", "control")},
-                            "skills": hashlib.sha256(skills.read_bytes()).hexdigest()})  # fmt: skip
+                            "skills": skills_hash, "model": model_hash})  # fmt: skip
     prepare_trials_dir(out.trials, digest)
     make_runner = functools.partial(build_runner, cfg, str(skills), str(source))
     results = run_trials(make_runner, out.trials, gen)
@@ -98,9 +100,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         "ablations": {k: shaping[k] for k in ("motion_noise", "collision_check", "locomotion_interleaving")}
         | {"init_noise": shaping["init_noise"]},
     })  # fmt: skip
-    rows = ["trial,accepted,sim_s,reason"] + [
-        f"{r.trial},{int(r.accepted)},{r.sim_s:.2f},{r.reason}" for r in trials
-    ]
+    rows = ["trial,accepted,sim_s,reason"] + [f"{r.trial},{int(r.accepted)},{r.sim_s:.2f},{r.reason}" for r in trials]
     write_text_atomic(out.plots, "\n".join(rows) + "\n")
     print(
         f"generate_demos {cfg.task.name}: {len(chosen)}/{gen.num_demos} accepted in {len(trials)} trials "

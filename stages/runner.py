@@ -89,9 +89,7 @@ def _expand(overrides: list[str]) -> list[list[str]]:
     for ov in parsed:
         key = ov.get_key_element()
         values = (
-            [str(v) for v in ov.sweep_string_iterator()]
-            if ov.is_sweep_override()
-            else [ov.get_value_element_as_str()]
+            [str(v) for v in ov.sweep_string_iterator()] if ov.is_sweep_override() else [ov.get_value_element_as_str()]
         )
         axes.append([f"{key}={v}" for v in values])
     return [list(job) for job in itertools.product(*axes)] or [[]]

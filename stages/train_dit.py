@@ -52,9 +52,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     for name, td in corpus.items():
         keys = [key_sequence(s, tc.keyactions, tc.window.keys) for s in td.train]
         samples += [x for k in keys for x in samples_of(k, name, tc.window)]
-        reports[name] = [
-            report(s, extract_key_actions(s, tc.keyactions), tc.keyactions).to_dict() for s in td.train
-        ]
+        reports[name] = [report(s, extract_key_actions(s, tc.keyactions), tc.keyactions).to_dict() for s in td.train]
     encoder = make_text_encoder(tc.text.encoder, tc.text.dim)
     basis = basis_points(tc.bps.points, tc.bps.radius, tc.bps.seed)
     contexts = {n: TaskContext(n, td.prompts, encoder.encode(td.prompts), bps_encode(td.shape, basis))
@@ -62,9 +60,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     like = next(iter(corpus.values())).train[0]
     shape = DitShape(samples[0].x.shape[1], tc.window.keys, tc.text.dim, tc.bps.points)
     names = {"joint_names": like.joint_names, "keypoint_names": like.keypoint_names}
-    gen = HoiGenerator(
-        tc.model, tc.diffusion, tc.window, shape, Normalizer.fit(samples), contexts, basis, names
-    )
+    gen = HoiGenerator(tc.model, tc.diffusion, tc.window, shape, Normalizer.fit(samples), contexts, basis, names)
     data_fp = [(s.task, float(np.round(s.x.sum(), 6))) for s in samples]
     # What a checkpoint depends on; more steps (or another cadence) resume the same run.
     trained = dataclasses.asdict(tc) | {"eval": None, "sampling": None}
@@ -73,19 +69,14 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     fp = fingerprint(trained, data_fp, cfg.seed)
     result = train(gen, samples, tc.train, out.checkpoint, out.live, cfg.seed, fp)
     final = result.losses[-1][1] if result.losses else None
-    print(
-        f"train_dit: {result.steps} steps on {len(samples)} windows "
-        f"(resumed at {result.resumed_from}), loss {final}"
-    )
+    print(f"train_dit: {result.steps} steps on {len(samples)} windows (resumed at {result.resumed_from}), loss {final}")
     train_info = {"steps": result.steps, "resumed_from": result.resumed_from, "windows": len(samples)}
     summary = {"train": {**train_info, "final_loss": final, "wall_s": result.wall_s}, "tasks": {}}
     for name, td in corpus.items():
         task_metrics = _evaluate_task(gen, td, tc, out, name)
         task_metrics["keyactions"] = _mean(reports[name])
         write_json_atomic(out.task_metrics(name), task_metrics)
-        summary["tasks"][name] = {
-            k: task_metrics[k] for k in ("model", "nearest_neighbour", "mean_trajectory")
-        }
+        summary["tasks"][name] = {k: task_metrics[k] for k in ("model", "nearest_neighbour", "mean_trajectory")}
         summary["tasks"][name]["compression_ratio"] = task_metrics["keyactions"].get("compression_ratio")
     write_json_atomic(out.metrics, summary)
 
@@ -102,9 +93,7 @@ def _evaluate_task(gen: HoiGenerator, td, tc, out, name: str) -> dict:
             gt_keys = key_sequence(gt, tc.keyactions, tc.window.keys)
             query = query_from_keys(gt_keys, name, td.prompts[j % len(td.prompts)], tc.window.waypoint_every)
             t0 = time.perf_counter()
-            _, dense = gen.generate_dense(
-                query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode
-            )
+            _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode)
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]
             slots = sorted(query.waypoints)

@@ -64,9 +64,7 @@ def run_in(project: Path, *args: str, check: bool = False) -> subprocess.Complet
     env["HF_HUB_OFFLINE"] = "1"
     proc = subprocess.run(list(args), cwd=project, env=env, capture_output=True, text=True, timeout=900)
     if check and proc.returncode != 0:
-        raise AssertionError(
-            f"{args} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
-        )
+        raise AssertionError(f"{args} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc
 
 

@@ -53,12 +53,8 @@ def hydra_error_line(exc: Exception, overrides: list[str]) -> str:
         folder = CONF_DIR / group
         options = sorted(p.stem for p in folder.glob("*.yaml")) if folder.exists() else []
         where = "tasks/" if group == "task" else f"conf/{group}/"
-        return (
-            f"unknown {group} '{option}': no {where}{option}.yaml (available: {', '.join(options) or 'none'})"
-        )
-    bad = re.search(r"Could not override '([^']+)'", text) or re.search(
-        r"Key '([^']+)' is not in struct", text
-    )
+        return f"unknown {group} '{option}': no {where}{option}.yaml (available: {', '.join(options) or 'none'})"
+    bad = re.search(r"Could not override '([^']+)'", text) or re.search(r"Key '([^']+)' is not in struct", text)
     if bad:
         key = bad.group(1)
         return f"command line: unknown config key '{key}' (not in conf/; see `--cfg job`)"

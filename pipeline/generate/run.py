@@ -111,9 +111,7 @@ def run_trials(make_runner, trials: Path, gen, log=print) -> dict[int, TrialResu
                     break
         else:
             ctx = mp.get_context("spawn")
-            with ctx.Pool(
-                gen.num_workers, _init_worker, (make_runner, str(trials), gen.keep_rejected)
-            ) as pool:
+            with ctx.Pool(gen.num_workers, _init_worker, (make_runner, str(trials), gen.keep_rejected)) as pool:
                 for r in pool.imap(_worker_trial, pending, chunksize=1):
                     seen(r)
                     if enough():

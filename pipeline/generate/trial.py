@@ -96,9 +96,7 @@ class TrialRunner:
         result = TrialResult(trial, seed, False, "")
         t0 = env.time
         with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
-            rec = RateRecorder(
-                writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data)
-            )
+            rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data))
             c.on_tick[:] = [rec]
             rec(env)
             done: set[str] = set()
@@ -175,9 +173,7 @@ class TrialRunner:
             return rng.normal(0.0, gen.motion_noise, size=17) if gen.motion_noise > 0 else np.zeros(17)
 
         follow = c.follow(targets, grasp, steps, env.scene.sim_cfg.dataset_hz, noise=noise)
-        result.skills.append(
-            {"skills": names, "status": follow.status, "joint_set": follow.details.get("joint_set")}
-        )
+        result.skills.append({"skills": names, "status": follow.status, "joint_set": follow.details.get("joint_set")})
         if not follow.ok:
             return self._fail(follow, result, names)
         return True

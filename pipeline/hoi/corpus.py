@@ -29,9 +29,7 @@ class TaskData:
     held_out_is_train: bool = False  # a single episode is both trained on and evaluated
 
 
-def load_corpus(
-    root: Path, sources: list[EpisodeSource], data: HoiDataConfig, robot, sim
-) -> dict[str, TaskData]:
+def load_corpus(root: Path, sources: list[EpisodeSource], data: HoiDataConfig, robot, sim) -> dict[str, TaskData]:
     """Every source's episodes as HOI sequences, grouped by task (sources may repeat a task)."""
     tasks: dict[str, TaskData] = {}
     files: dict[str, list[Path]] = {}

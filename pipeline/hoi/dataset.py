@@ -43,9 +43,7 @@ def samples_of(keys: HoiSequence, task: str, win: WindowConfig) -> list[Sample]:
     out = []
     for w in window_plan(len(keys), win):
         x, _ = window_tokens(keys, w, win.keys)
-        out.append(
-            Sample(x.astype(np.float32), condition_mask(w, win.keys, keys.layout, win.waypoint_every), task)
-        )
+        out.append(Sample(x.astype(np.float32), condition_mask(w, win.keys, keys.layout, win.waypoint_every), task))
     return out
 
 

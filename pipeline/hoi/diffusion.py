@@ -42,9 +42,7 @@ class Diffusion:
         x0 = batch["x"]
         n = torch.randint(0, self.steps, (x0.shape[0],), generator=generator)
         noise = torch.randn(x0.shape, generator=generator)
-        pred = model(
-            self.q_sample(x0, n, noise), n, batch["cond"], batch["mask"], batch["text"], batch["bps"]
-        )
+        pred = model(self.q_sample(x0, n, noise), n, batch["cond"], batch["mask"], batch["text"], batch["bps"])
         return (pred - x0).abs().mean()
 
     @torch.no_grad()

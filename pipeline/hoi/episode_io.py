@@ -102,10 +102,7 @@ def hoi_sequence_from_episode(
     mats = rot.quat_to_matrix(tf.quat_wxyz)  # [N, B, 3, 3]
     kp_names = list(bodies.keypoints)
     kps = np.stack(
-        [
-            tf.pos[:, index[k.body]] + mats[:, index[k.body]] @ np.asarray(k.offset)
-            for k in bodies.keypoints.values()
-        ],
+        [tf.pos[:, index[k.body]] + mats[:, index[k.body]] @ np.asarray(k.offset) for k in bodies.keypoints.values()],
         axis=1,
     )
     ro, ob = index[bodies.root_body], index[bodies.object_body]

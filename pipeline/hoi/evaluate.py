@@ -39,11 +39,7 @@ def _hand_sdf(seq: HoiSequence, shape: ObjectShape) -> np.ndarray:
 
 def physical_metrics(seq: HoiSequence, setup: EvalSetup) -> dict[str, float]:
     """Foot sliding, foot height and hand penetration of one motion."""
-    feet = {
-        f"{side}_{part}": seq.keypoint(f"{side}_{part}")
-        for side in ("left", "right")
-        for part in ("ankle", "toe")
-    }
+    feet = {f"{side}_{part}": seq.keypoint(f"{side}_{part}") for side in ("left", "right") for part in ("ankle", "toe")}
     heights = {k: setup.ankle_height_m if "ankle" in k else setup.toe_height_m for k in feet}
     lowest = np.min([seq.keypoint(p)[:, 2] for pts in FEET.values() for p in pts], axis=0)
     pen = physical.penetration(_hand_sdf(seq, setup.shape), setup.penetration_m)
@@ -62,9 +58,7 @@ def evaluate_motion(
     ``gt``'s frames after mapping its span onto ``gt``'s: time-aligned)."""
     al = interpolate(pred, motion.time_aligned(pred.t, gt.t))
     idx = np.clip(np.searchsorted(gt.t, waypoint_t - 1e-9), 0, len(gt) - 1)
-    prf = contacts.contact_prf(
-        _hand_sdf(al, setup.shape) < setup.hand_contact_m, gt.contacts[:, : len(HANDS)] > 0.5
-    )
+    prf = contacts.contact_prf(_hand_sdf(al, setup.shape) < setup.hand_contact_m, gt.contacts[:, : len(HANDS)] > 0.5)
     body_pred, body_gt = setup.kin.robot_body_positions(al), setup.kin.robot_body_positions(gt)
     m6 = rot.sixd_to_matrix
     out = {

@@ -127,9 +127,7 @@ class HoiGenerator:
         gen = torch.Generator().manual_seed(seed)
         for w in window_plan(n, self.window):
             span = slice(w.start, w.start + w.prefix)
-            prefix = HoiSequence.from_features(
-                times[span], feats[span], like.joint_names, like.keypoint_names
-            )
+            prefix = HoiSequence.from_features(times[span], feats[span], like.joint_names, like.keypoint_names)
             frame = PlanarFrame.of_root(prefix, 0)
             mask = condition_mask(w, k, like.layout, self.window.waypoint_every)
             cond = np.zeros_like(mask, dtype=np.float64)

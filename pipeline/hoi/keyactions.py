@@ -52,8 +52,7 @@ def frame_errors(seq: HoiSequence, recon: HoiSequence, w: ErrorWeights) -> np.nd
     if seq.joints.shape[1]:
         err += w.joints * np.abs(seq.joints - recon.joints).mean(axis=1)
     err += w.rotations * (
-        np.linalg.norm(seq.root_rot - recon.root_rot, axis=1)
-        + np.linalg.norm(seq.obj_rot - recon.obj_rot, axis=1)
+        np.linalg.norm(seq.root_rot - recon.root_rot, axis=1) + np.linalg.norm(seq.obj_rot - recon.obj_rot, axis=1)
     )
     err += w.contacts * np.abs(seq.contacts - recon.contacts).sum(axis=1)
     return err

@@ -18,9 +18,7 @@ def mjcf_path(robot: RobotConfig) -> Path:
     """Path of the robot MJCF; a clear error when the model was never fetched."""
     path = model_dir(robot) / robot.model.mjcf
     if not path.exists():
-        raise HoiforgeError(
-            f"{path}: robot model missing; fetch it with `make setup` (python scripts/fetch_g1.py)"
-        )
+        raise HoiforgeError(f"{path}: robot model missing; fetch it with `make setup` (python scripts/fetch_g1.py)")
     return path
 
 

@@ -69,9 +69,7 @@ class SimEnv:
         mujoco.mj_forward(self.model, self.data)
         self.initial_qpos = self.data.qpos.copy()
         self.initial_xpos = self.data.xpos.copy()
-        self.last_reset = ResetInfo(
-            seed=seed if seed is not None else -1, layout=layout, robot_pose=robot_pose
-        )
+        self.last_reset = ResetInfo(seed=seed if seed is not None else -1, layout=layout, robot_pose=robot_pose)
         return self.last_reset
 
     def set_entity_pose(self, qpos: np.ndarray, name: str, pose: PlanarPose) -> None:

@@ -20,9 +20,7 @@ def decimated_mesh(source: Path, cache_dir: Path, target_reduction: float) -> Pa
     """Return a cached STL of ``source`` with ``target_reduction`` of its triangles removed."""
     if target_reduction <= 0.0:
         return source
-    key = hashlib.sha256(
-        source.read_bytes() + f"{target_reduction:.4f}/{CACHE_VERSION}".encode()
-    ).hexdigest()[:16]
+    key = hashlib.sha256(source.read_bytes() + f"{target_reduction:.4f}/{CACHE_VERSION}".encode()).hexdigest()[:16]
     out = cache_dir / f"{source.stem}-{key}.stl"
     if out.exists():
         return out

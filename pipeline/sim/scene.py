@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from pipeline.errors import ConfigError
+from pipeline.paths import PROJECT_ROOT
 from pipeline.robot.config import RobotConfig
 from pipeline.robot.model import model_files_hash
 from pipeline.sim.config import SimConfig
@@ -87,7 +88,10 @@ def build_scene(robot: RobotConfig, task: TaskConfig, sim: SimConfig) -> Scene:
     except ValueError as exc:
         raise ConfigError(f"{where}: scene does not compile: {str(exc).splitlines()[0]}") from exc
     xml = spec.to_xml()
-    digest = hashlib.sha256((xml + model_files_hash(robot)).encode()).hexdigest()
+    # Paths inside the XML (the mesh cache) depend on where the project lives; the hash must
+    # not (a DVC experiment runs in another folder). File contents are hashed separately.
+    portable = xml.replace(str(PROJECT_ROOT), "<project>")
+    digest = hashlib.sha256((portable + model_files_hash(robot)).encode()).hexdigest()
     robot_index = _index_robot(model, robot, joint_names)
     entities = _index_entities(model, task)
     home = _home_qpos(model, robot, robot_index)
@@ -96,11 +100,7 @@ def build_scene(robot: RobotConfig, task: TaskConfig, sim: SimConfig) -> Scene:
 
 
 def _is_task_joint(name: str, task: TaskConfig) -> bool:
-    return any(
-        b.joint is not None and b.joint.name == name
-        for e in [*task.fixtures, *task.objects]
-        for b in e.bodies
-    )
+    return any(b.joint is not None and b.joint.name == name for e in [*task.fixtures, *task.objects] for b in e.bodies)
 
 
 def _id(model, kind, name: str) -> int:
@@ -121,12 +121,9 @@ def _index_robot(model, robot: RobotConfig, joint_names: list[str]) -> RobotInde
         dof_adr=np.array([model.jnt_dofadr[j] for j in jids]),
         motor_ids=np.array([_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in joint_names]),
         adhesion_ids={
-            side: _id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{side}_adhesion")
-            for side in robot.hands.adhesion_bodies
+            side: _id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{side}_adhesion") for side in robot.hands.adhesion_bodies
         },
-        palm_site_ids={
-            side: _id(model, mujoco.mjtObj.mjOBJ_SITE, s) for side, s in robot.hands.palm_sites.items()
-        },
+        palm_site_ids={side: _id(model, mujoco.mjtObj.mjOBJ_SITE, s) for side, s in robot.hands.palm_sites.items()},
         body_ids=np.array(bodies),
         base_body=base,
         base_qpos_adr=int(model.jnt_qposadr[free]),

@@ -27,9 +27,7 @@ def intervals(mask: np.ndarray) -> list[list[int]]:
     return out
 
 
-def annotate(
-    episode: Episode, scene, params: SegmentParams, overrides: dict, source: str, object_speed: float
-) -> dict:
+def annotate(episode: Episode, scene, params: SegmentParams, overrides: dict, source: str, object_speed: float) -> dict:
     """The skills document (see ``pipeline.artifacts.skills_file``) for ``episode``."""
     task = scene.task
     where = f"tasks/{task.name}.yaml"
@@ -49,8 +47,7 @@ def annotate(
         doc.pop("end")
         doc["stance_in_object"] = stance_in_object(tl, seg.object, seg.approach_start)
         doc["ee_poses_in_object"] = {
-            e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end).tolist()
-            for e in seg.end_effectors
+            e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end).tolist() for e in seg.end_effectors
         }
         doc["ee_poses_in_start_frame"] = {
             e: poses_in_object(tl, e, seg.object, seg.approach_start, seg.end, frozen=True).tolist()
@@ -67,9 +64,7 @@ def annotate(
     for o in objects:
         speed = np.linalg.norm(np.diff(tl.obj_pos[o], axis=0, prepend=tl.obj_pos[o][:1]), axis=1) / dt
         motion[o] = intervals(speed > object_speed)
-    fixture_contact = {
-        f"{o}|{f}": intervals(d <= params.contact_dist) for (o, f), d in tl.fixture_dist.items()
-    }
+    fixture_contact = {f"{o}|{f}": intervals(d <= params.contact_dist) for (o, f), d in tl.fixture_dist.items()}
     return {
         "task": task.name,
         "episode": source,

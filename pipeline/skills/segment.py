@@ -95,15 +95,11 @@ def apply_overrides(segments: list[Segment], overrides: dict, where: str) -> Non
     check_segments(segments, where)
 
 
-def segment_skills(
-    tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: SegmentParams, where: str
-) -> list[Segment]:
+def segment_skills(tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: SegmentParams, where: str) -> list[Segment]:
     by_name = {s.name: s for s in skills}
     free_from = dict.fromkeys({e for s in skills for e in s.end_effectors}, 0)
     dt = np.diff(tl.t, prepend=tl.t[0] - (tl.t[1] - tl.t[0]))
-    base_speed = (
-        np.linalg.norm(np.diff(tl.pelvis_pos[:, :2], axis=0, prepend=tl.pelvis_pos[:1, :2]), axis=1) / dt
-    )
+    base_speed = np.linalg.norm(np.diff(tl.pelvis_pos[:, :2], axis=0, prepend=tl.pelvis_pos[:1, :2]), axis=1) / dt
     walking = base_speed >= p.walk_speed  # hands swinging while walking are not approaching
     out = []
     for name in dag.order:

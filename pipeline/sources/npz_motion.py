@@ -141,9 +141,7 @@ def motion_to_episode(m: Motion, scene, meta: EpisodeMeta, object_name: str | No
         ACTION: Stream(t, _actions(m, r, order), ACTION_NAMES),
         BODY_VEL: Stream(t, body_vel, vel_names),
     }
-    return Episode(
-        meta=meta, mjcf=scene.xml, streams=streams, transforms=TransformStream(t, names, pos, quat)
-    )
+    return Episode(meta=meta, mjcf=scene.xml, streams=streams, transforms=TransformStream(t, names, pos, quat))
 
 
 def episode_to_motion(ep: Episode) -> Motion:

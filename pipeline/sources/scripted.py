@@ -41,9 +41,7 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
     for i, step in enumerate(steps):
         given = [k for k in KINDS if getattr(step, k) is not None]
         if len(given) != 1:
-            raise ConfigError(
-                f"{where}: demo.steps[{i}]: give exactly one of {', '.join(KINDS)} (got {given})"
-            )
+            raise ConfigError(f"{where}: demo.steps[{i}]: give exactly one of {', '.join(KINDS)} (got {given})")
         obj = getattr(getattr(step, given[0]), "object", None)
         if obj is not None and obj not in entities:
             raise ConfigError(f"{where}: demo.steps[{i}].{given[0]}.object: unknown entity '{obj}'")

@@ -148,8 +148,7 @@ def parse(tree, where: str) -> Node:
         return Node(op, [parse(arg, f"{where}.not")])
     if op not in TERMS:
         raise ConfigError(
-            f"{where}: unknown predicate '{op}' (terms: {', '.join(TERMS)}; combinators: "
-            f"{', '.join(COMBINATORS)})"
+            f"{where}: unknown predicate '{op}' (terms: {', '.join(TERMS)}; combinators: {', '.join(COMBINATORS)})"
         )
     if not isinstance(arg, dict):
         raise ConfigError(f"{where}.{op}: expected a mapping of parameters")

@@ -148,8 +148,7 @@ class SuccessEvaluator:
         task = scene.task
         node = P.check_task(task, f"tasks/{task.name}.yaml")
         hands = [
-            mujoco.mj_name2id(scene.model, KIND.mjOBJ_BODY, b)
-            for b in scene.robot_cfg.hands.adhesion_bodies.values()
+            mujoco.mj_name2id(scene.model, KIND.mjOBJ_BODY, b) for b in scene.robot_cfg.hands.adhesion_bodies.values()
         ]
         names = _Names(scene.model, scene.robot.body_ids, scene.robot.palm_site_ids, hands)
         self._fn = _compile(node, names)

@@ -97,12 +97,9 @@ class CollisionChecker:
         if data is None:
             data = mujoco.MjData(self.model)
             mujoco.mj_kinematics(self.model, data)
-        self.world_pose = [
-            (data.xpos[b].copy(), data.xmat[b].reshape(3, 3).copy()) for b in self.world_bodies
-        ]
+        self.world_pose = [(data.xpos[b].copy(), data.xmat[b].reshape(3, 3).copy()) for b in self.world_bodies]
         self.plane_pose = [
-            (data.geom_xpos[g].copy(), data.geom_xmat[g].reshape(3, 3)[:, 2].copy())
-            for g in self.spheres.planes
+            (data.geom_xpos[g].copy(), data.geom_xmat[g].reshape(3, 3)[:, 2].copy()) for g in self.spheres.planes
         ]
 
     # ---- allowed contacts and shrinking --------------------------------------------------
@@ -188,9 +185,7 @@ class CollisionChecker:
         centre = self.clusters.centres(c)
         rs = self.spheres.robot
         radius = np.maximum(rs.radii[:, None] - self.shrinkage, 0.0).astype(np.float32)  # (S, targets)
-        best, sphere, other = self.world.distances(
-            c, centre, radius, self.allowed, self.world_pose, self.plane_pose
-        )
+        best, sphere, other = self.world.distances(c, centre, radius, self.allowed, self.world_pose, self.plane_pose)
         self_d, self_s, self_o = self.self_pairs.distances(c, centre)
         better = self_d < best
         best[better], sphere[better] = self_d[better], self_s[better]

@@ -94,9 +94,7 @@ def geom_pose(model: mujoco.MjModel, g: int) -> tuple[np.ndarray, np.ndarray]:
 def _polytope(hull: trimesh.Trimesh, chord: float) -> ConvexShape:
     normals = np.asarray(hull.face_normals, float)
     offsets = np.einsum("fj,fj->f", normals, hull.triangles[:, 0])
-    return ConvexShape(
-        np.asarray(hull.vertices, float), np.asarray(hull.faces, np.int64), normals, offsets, chord
-    )
+    return ConvexShape(np.asarray(hull.vertices, float), np.asarray(hull.faces, np.int64), normals, offsets, chord)
 
 
 def _support(geom_type: int, size: np.ndarray, n: np.ndarray) -> np.ndarray:

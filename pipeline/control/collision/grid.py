@@ -37,12 +37,7 @@ class DistanceGrid:
             a = np.maximum(np.floor((c - r - pad - lo) / h).astype(int), 0)
             b = np.minimum(np.ceil((c + r + pad - lo) / h).astype(int) + 1, shape)
             axes = [lo[i] + h * np.arange(a[i], b[i]) - c[i] for i in range(3)]
-            d = (
-                np.sqrt(
-                    axes[0][:, None, None] ** 2 + axes[1][None, :, None] ** 2 + axes[2][None, None, :] ** 2
-                )
-                - r
-            )
+            d = np.sqrt(axes[0][:, None, None] ** 2 + axes[1][None, :, None] ** 2 + axes[2][None, None, :] ** 2) - r
             block = (slice(a[0], b[0]), slice(a[1], b[1]), slice(a[2], b[2]))
             better = d < values[block]
             values[block] = np.where(better, d, values[block])

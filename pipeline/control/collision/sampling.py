@@ -29,9 +29,7 @@ def sample_surface(vertices: np.ndarray, faces: np.ndarray, step: float) -> tupl
     face_ids = np.flatnonzero(area2 > 1e-12)
     tri = tri[face_ids]
     # Put the vertex opposite the longest edge first: the lattice edges are the two short ones.
-    edge_len = np.stack(
-        [np.linalg.norm(tri[:, (k + 2) % 3] - tri[:, (k + 1) % 3], axis=1) for k in range(3)], axis=1
-    )
+    edge_len = np.stack([np.linalg.norm(tri[:, (k + 2) % 3] - tri[:, (k + 1) % 3], axis=1) for k in range(3)], axis=1)
     first = np.argmax(edge_len, axis=1)
     order = (first[:, None] + np.arange(3)[None, :]) % 3
     tri = np.take_along_axis(tri, order[:, :, None], axis=1)

@@ -10,9 +10,7 @@ from pipeline.control.collision.config import CollisionConfig
 from pipeline.sim.scene import Scene
 
 
-def checker_for_scene(
-    scene: Scene, cfg: CollisionConfig, data: mujoco.MjData | None = None
-) -> CollisionChecker:
+def checker_for_scene(scene: Scene, cfg: CollisionConfig, data: mujoco.MjData | None = None) -> CollisionChecker:
     """Checker for ``scene``'s robot; entity names (``table``, ``box``) work in
     ``allow_contact``/``shrink``. ``data``: the world state (e.g. ``SimEnv.data`` after reset);
     ``None``: the nominal layout."""

@@ -59,8 +59,7 @@ class WholeBodyController:
             mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.contact_bodies
         }
         self._carry_ok = {
-            mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b)
-            for b in self.cfg.carry_contact_bodies
+            mujoco.mj_name2id(self.scene.model, mujoco.mjtObj.mjOBJ_BODY, b) for b in self.cfg.carry_contact_bodies
         }
         self._entity_bodies = {b for e in self.scene.entities.values() for b in e.subtree_body_ids}
         self._object_bodies = {
@@ -197,9 +196,7 @@ class WholeBodyController:
         result.details = {"position_error": math.hypot(x - pos[0], y - pos[1]),
                           "yaw_error_deg": math.degrees(abs(_wrap(yaw - heading)))}  # fmt: skip
         if result.status == TIMEOUT:
-            result.reason = (
-                f"not at the goal after {timeout_s} s ({result.details['position_error']:.3f} m off)"
-            )
+            result.reason = f"not at the goal after {timeout_s} s ({result.details['position_error']:.3f} m off)"
         return result
 
     def reach(self, targets: list[PalmTarget], reject=None, tolerance: float | None = None) -> MotionResult:

@@ -72,9 +72,7 @@ class WholeBodyIK:
                 pts.append((T[:3, :3] @ np.array([sx * hx, sy * hy, 0.0]) + T[:3, 3])[:2])
         return _convex_hull(pts)[::-1]  # placo wants the polygon clockwise
 
-    def _attempt(
-        self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet, iterations: int | None = None
-    ):
+    def _attempt(self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet, iterations: int | None = None):
         placo, cfg, robot = self._placo, self.cfg, self.robot
         self.map.to_placo(qpos)
         solver = placo.KinematicsSolver(robot)
@@ -107,9 +105,7 @@ class WholeBodyIK:
             task.configure(f"{t.site}_pos", "soft", 1.0)
             moving.append((task, robot.get_T_world_frame(t.site)[:3, 3].copy(), np.asarray(t.pos, float)))
             if t.rot is not None:
-                solver.add_orientation_task(t.site, t.rot).configure(
-                    f"{t.site}_rot", "soft", cfg.orientation_weight
-                )
+                solver.add_orientation_task(t.site, t.rot).configure(f"{t.site}_rot", "soft", cfg.orientation_weight)
         assigned: set[str] = set()
         for group in cfg.displacement:
             names = [n for n in free if n not in assigned and re.fullmatch(group.joints, n)]

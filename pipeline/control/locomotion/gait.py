@@ -93,9 +93,7 @@ class GaitPlanner:
         side = placo.HumanoidRobot_Side.left if lead_left else placo.HumanoidRobot_Side.right
         left, right = placo.flatten_on_floor(T_left), placo.flatten_on_floor(T_right)
         steps = self.footsteps.plan(side, left, right)
-        supports = placo.FootstepsPlanner.make_supports(
-            steps, t, True, self.params.has_double_support(), True
-        )
+        supports = placo.FootstepsPlanner.make_supports(steps, t, True, self.params.has_double_support(), True)
         self.trajectory = self.wpg.plan(supports, np.asarray(com, dtype=float), t)
         self._last_replan, self._planned_for = t, (tuple(self.step), False)
         self.replans += 1
@@ -121,9 +119,7 @@ class GaitPlanner:
             return False
         wanted = (tuple(self.step), self.stopping)
         planned_step, planned_stop = self._planned_for
-        same = planned_stop == self.stopping and np.allclose(
-            planned_step, self.step, atol=self.cfg.step_tolerance
-        )
+        same = planned_stop == self.stopping and np.allclose(planned_step, self.step, atol=self.cfg.step_tolerance)
         horizon_short = traj.t_end - t < (self.cfg.planned_steps - 1) * self.step_period
         if same and dcm_offset is None and not (horizon_short and not self.stopping):
             return False

@@ -89,9 +89,7 @@ class WholeBodySolver:
         solver.enable_joint_limits(cfg.joint_limits)
         solver.enable_velocity_limits(False)
 
-    def set_feet(
-        self, poses: dict[str, np.ndarray], velocities: dict[str, np.ndarray], support: dict
-    ) -> None:
+    def set_feet(self, poses: dict[str, np.ndarray], velocities: dict[str, np.ndarray], support: dict) -> None:
         """Foot targets (4x4 world poses, linear velocities) and which feet are in contact."""
         for side in SIDES:
             task = self.feet[side]

@@ -67,9 +67,7 @@ class DitDenoiser(nn.Module):
         self.step = nn.Sequential(nn.Linear(h, h), nn.SiLU(), nn.Linear(h, h))
         self.text = nn.Linear(shape.text_dim, h)
         self.geometry = BpsEncoder(shape.bps_points, cfg.bps_hidden, h)
-        self.blocks = nn.ModuleList(
-            DitBlock(h, cfg.heads, cfg.mlp_ratio, cfg.dropout) for _ in range(cfg.layers)
-        )
+        self.blocks = nn.ModuleList(DitBlock(h, cfg.heads, cfg.mlp_ratio, cfg.dropout) for _ in range(cfg.layers))
         self.norm = nn.LayerNorm(h, elementwise_affine=False, eps=1e-6)
         self.ada = nn.Sequential(nn.SiLU(), nn.Linear(h, 2 * h))
         self.out = nn.Linear(h, shape.channels)

@@ -68,9 +68,7 @@ def test_spheres_cover_box_capsule_and_mesh(cfg):
     pts = axis_pt + radius * direction * rng.choice([1.0, 0.5], size=(3000, 1))
 
     def capsule_inside(x):
-        return radius - np.linalg.norm(
-            x - np.c_[np.zeros((len(x), 2)), np.clip(x[:, 2], -length, length)], axis=1
-        )
+        return radius - np.linalg.norm(x - np.c_[np.zeros((len(x), 2)), np.clip(x[:, 2], -length, length)], axis=1)
 
     _check_cover(pts, capsule_inside, c, r, settings, shape.chord)
     # Mesh: a skewed convex polyhedron (MuJoCo collides meshes as their convex hull).

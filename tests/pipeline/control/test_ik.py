@@ -38,10 +38,7 @@ def test_arm_reachable_target_uses_the_arm_only(setup):
     rng = np.random.default_rng(0)
     arm = [n for n in scene.robot.joint_names if n.startswith("right_") and ("shoulder" in n or "elbow" in n)]
     for _ in range(5):
-        changes = {
-            n: q0[scene.robot.qpos_adr[scene.robot.joint_names.index(n)]] + rng.uniform(-0.3, 0.3)
-            for n in arm
-        }
+        changes = {n: q0[scene.robot.qpos_adr[scene.robot.joint_names.index(n)]] + rng.uniform(-0.3, 0.3) for n in arm}
         data = _fk_palms(scene, q0, changes)
         target = PalmTarget("right_palm", _site(scene.model, data, "right_palm"))
         result = ik.solve(q0, [target])
@@ -49,9 +46,7 @@ def test_arm_reachable_target_uses_the_arm_only(setup):
         assert result.joint_set == "arm"
         assert result.position_errors["right_palm"] <= cfg.control.ik.position_tolerance
         untouched = [
-            a
-            for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True)
-            if not n.startswith("right_")
+            a for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True) if not n.startswith("right_")
         ]
         assert np.allclose(result.qpos[untouched], q0[untouched])
 

@@ -88,9 +88,7 @@ def test_ablations_change_behaviour_and_failures_are_named(annotated, tmp_path):
     assert stay[0].detail or stay[0].reason == "predicate_false"
     cfg = load_config(f"task={TASK}", "profile=smoke", "generate_demos.collision_check=false")
     paths = ArtifactPaths(annotated, TASK)
-    runner = generate_demos.build_runner(
-        cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode)
-    )
+    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
     assert runner.checker is None
 
 

@@ -63,9 +63,7 @@ def tiny_generator(seqs: list[HoiSequence], win=None, hidden: int = 32, seed: in
     basis = basis_points(64, 0.5, 0)
     prompts = ["lift the box"]
     ctx = {
-        "toy": TaskContext(
-            "toy", prompts, make_text_encoder("hashing", 16).encode(prompts), bps_encode(shape, basis)
-        )
+        "toy": TaskContext("toy", prompts, make_text_encoder("hashing", 16).encode(prompts), bps_encode(shape, basis))
     }
     dshape = DitShape(samples[0].x.shape[1], win.keys, 16, 64)
     names = {"joint_names": seqs[0].joint_names, "keypoint_names": seqs[0].keypoint_names}

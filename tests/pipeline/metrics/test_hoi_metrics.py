@@ -5,10 +5,7 @@ from pipeline.metrics import conditions, contacts, motion, physical
 
 
 def test_condition_errors():
-    assert (
-        conditions.waypoint_xy_error(np.array([[0.0, 0.0], [1.0, 1.0]]), np.array([[3.0, 4.0], [1.0, 1.0]]))
-        == 2.5
-    )
+    assert conditions.waypoint_xy_error(np.array([[0.0, 0.0], [1.0, 1.0]]), np.array([[3.0, 4.0], [1.0, 1.0]])) == 2.5
     assert conditions.final_target_error(np.array([1.0, 2.0, 2.0]), np.zeros(3)) == 3.0
     assert np.isnan(conditions.waypoint_xy_error(np.zeros((0, 2)), np.zeros((0, 2))))
 
@@ -33,9 +30,7 @@ def test_mpjpe_and_pose_errors():
     assert np.isclose(motion.mpjpe_mm(pred, gt), 10.0)
     assert np.isclose(motion.position_error(pred[:, 0], gt[:, 0]), 0.01)
     assert np.isclose(motion.orientation_error(rot.rot_z(np.full(3, 0.3)), rot.rot_z(np.zeros(3))), 0.3)
-    np.testing.assert_allclose(
-        motion.time_aligned(np.array([0.0, 2.0]), np.array([0.0, 0.5, 1.0])), [0, 1, 2]
-    )
+    np.testing.assert_allclose(motion.time_aligned(np.array([0.0, 2.0]), np.array([0.0, 0.5, 1.0])), [0, 1, 2])
 
 
 def test_foot_sliding_known_value():

@@ -42,7 +42,5 @@ def test_reads_an_episode_the_project_wrote(scenes, tmp_path):
     np.testing.assert_allclose(qpos[:, scene.robot.qpos_adr], frames["observation.state"][:, :29], atol=1e-6)
     np.testing.assert_allclose(ep.streams["/action"].data, frames["action"], atol=1e-6)
     # Orientation rebuilt from gravity matches the simulated one's tilt.
-    rebuilt = proprioception(
-        qpos[-1], ep.streams["/state/qvel"].data[-1], ep.streams["/state/ctrl"].data[-1], scene
-    )
+    rebuilt = proprioception(qpos[-1], ep.streams["/state/qvel"].data[-1], ep.streams["/state/ctrl"].data[-1], scene)
     np.testing.assert_allclose(rebuilt[58:61], states[-1][58:61], atol=1e-5)

@@ -83,9 +83,7 @@ def _check_layout_ranges(task, layout) -> None:
 
 def _contacts(env) -> list[tuple[int, int, float]]:
     d = env.data
-    return [
-        (int(d.contact[i].geom1), int(d.contact[i].geom2), float(d.contact[i].dist)) for i in range(d.ncon)
-    ]
+    return [(int(d.contact[i].geom1), int(d.contact[i].geom2), float(d.contact[i].dist)) for i in range(d.ncon)]
 
 
 def _robot_touches_non_floor(env) -> list[str]:
@@ -115,9 +113,7 @@ def test_reset_in_ranges_and_objects_rest(task, seed, scenes):
         _within(d[0], t.robot.randomize.x, "robot.x")
         _within(d[1], t.robot.randomize.y, "robot.y")
     assert not _robot_touches_non_floor(env), f"robot starts touching {_robot_touches_non_floor(env)}"
-    deep = [
-        (env.model.geom(a).name, env.model.geom(b).name) for a, b, dist in _contacts(env) if dist < -0.003
-    ]
+    deep = [(env.model.geom(a).name, env.model.geom(b).name) for a, b, dist in _contacts(env) if dist < -0.003]
     assert not deep, f"deep initial contacts {deep}"
 
     objects = [scene.entities[o.name].body_id for o in t.objects]
@@ -125,9 +121,7 @@ def test_reset_in_ranges_and_objects_rest(task, seed, scenes):
     start_z = env.data.xmat[objects].reshape(-1, 3, 3)[:, :, 2].copy()
     touched: set[str] = set()
     pd = JointPD(scene, cfg.robot.stand_gains)
-    result = run_stand(
-        env, pd, SETTLE_S, 0.6, 15.0, on_state=lambda e: touched.update(_robot_touches_non_floor(e))
-    )
+    result = run_stand(env, pd, SETTLE_S, 0.6, 15.0, on_state=lambda e: touched.update(_robot_touches_non_floor(e)))
     assert np.isfinite(env.data.qpos).all() and np.isfinite(env.data.qvel).all()
     assert result.stood, result
     assert not touched, f"the standing robot touches {sorted(touched)}"

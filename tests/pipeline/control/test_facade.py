@@ -45,7 +45,8 @@ def test_unreachable_target_is_reported_without_moving(controller):
 
 def test_fall_is_detected_and_reported(controller):
     pelvis = controller.scene.robot.base_body
-    controller.on_tick.append(lambda env: env.data.xfrc_applied.__setitem__((pelvis, 0), 600.0))
+    # Backward: nothing stands behind the robot, so it falls rather than hitting a fixture.
+    controller.on_tick.append(lambda env: env.data.xfrc_applied.__setitem__((pelvis, 0), -600.0))
     result = controller.stand(3.0)
     assert result.status == FELL, result
     assert result.reason

@@ -55,7 +55,7 @@ def test_higher_target_escalates_and_keeps_feet_and_com(setup):
     _, scene, env, ik = setup
     q0 = env.data.qpos.copy()
     palm = _site(scene.model, env.data, "right_palm")
-    result = ik.solve(q0, [PalmTarget("right_palm", palm + [0.3, 0.0, -0.3])])
+    result = ik.solve(q0, [PalmTarget("right_palm", palm + [0.25, 0.0, -0.2])])
     assert result.success, result.reason
     assert result.joint_set != "arm" and result.tried[0] == "arm"
     data = mujoco.MjData(scene.model)

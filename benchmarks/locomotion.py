@@ -41,7 +41,7 @@ SETTLE_S = 3.0  # s of zero command after each script: the stop must hold too
 JOINT_NOISE = 0.02  # rad, uniform +- on every hinge at reset
 BOX = {"mass": 2.0, "half": [0.08, 0.09, 0.075]}  # carried box (kg, half-sizes m)
 # Upper-body pose that carries a box in front: forearms forward, palms facing inward.
-CARRY_ARMS = {"shoulder_pitch": -0.2, "elbow": 0.2}
+CARRY_ARMS = {"shoulder_pitch": -0.2, "shoulder_roll": 0.0, "elbow": 0.2}
 PUSH = {"force": 40.0, "duration": 0.2, "count": 2}
 
 

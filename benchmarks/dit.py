@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import platform
 import sys
 import tempfile
 import time
@@ -25,6 +24,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
+from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.hoi.bps import basis_points, bps_encode  # noqa: E402
@@ -122,10 +122,9 @@ def main() -> int:
         "sampler": dataclasses.asdict(tc.sampling),
         "train_steps": args.steps,
         "threshold": tc.keyactions.threshold,
-        "machine": {"python": platform.python_version(), "torch": torch.__version__, "threads": 1},
+        "runtime": {"torch": torch.__version__, "threads": 1},
     }
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
+    write_result(args.out, result)
     print(json.dumps({k: result[k] for k in ("compression_ratio", "recon_mpjpe_mm", "speedup_vs_dense")}))
     return 0
 

@@ -15,7 +15,6 @@ import argparse
 import dataclasses
 import json
 import math
-import platform
 import sys
 import time
 from dataclasses import dataclass, field
@@ -27,6 +26,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
+from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.control.action import UPPER_BODY_JOINTS  # noqa: E402
@@ -306,13 +306,8 @@ def main() -> int:
         "physics_hz": cfg.sim.physics_hz,
         "seeds": args.seeds,
         "randomization": {"joint_noise_rad": JOINT_NOISE, "speed": 0.2, "friction": 0.2, "push": PUSH},
-        "mujoco": mujoco.__version__,
-        "python": platform.python_version(),
-        "machine": platform.machine(),
     }
-    path = Path(args.out)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=2) + "\n")
+    write_result(args.out, out)
     print(json.dumps({k: out[k] for k in ("controlled_rtf", "raw_rtf", "timing_s_per_sim_s")}, indent=2))
     return 0
 

@@ -21,6 +21,7 @@ sys.path.insert(0, str(ROOT))
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
+from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.control.facade.controller import WholeBodyController  # noqa: E402
@@ -109,8 +110,7 @@ def main() -> int:
         "wall_s": wall,
         "rows": rows,
     }  # fmt: skip
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(out, indent=2) + "\n")
+    write_result(args.out, out)
     print(json.dumps({k: v for k, v in out.items() if k != "rows"}, indent=2))
     return 0
 

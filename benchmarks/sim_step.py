@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import sys
 import time
 from pathlib import Path
@@ -19,6 +18,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
+from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.control.pd import JointPD  # noqa: E402
@@ -83,14 +83,8 @@ def main() -> int:
         "env_over_raw": env_rate / raw,
         "env_realtime_factor": env_rate / cfg.sim.physics_hz,
         "robot_stood": stood,
-        "mujoco": mujoco.__version__,
-        "numpy": np.__version__,
-        "python": platform.python_version(),
-        "machine": platform.machine(),
     }
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2) + "\n")
+    write_result(args.out, result)
     print(json.dumps(result, indent=2))
     return 0
 

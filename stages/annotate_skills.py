@@ -29,6 +29,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     params = SegmentParams(
         contact_dist=ac.contact_dist_kinematic if episode.meta.kinematic else ac.contact_dist,
         rest_speed=ac.rest_speed, min_rest=ac.min_rest, min_gap=ac.min_gap, walk_speed=ac.walk_speed,
+        object_speed=ac.object_speed,
     )  # fmt: skip
     doc = annotate(episode, scene, params, dict(ac.overrides), str(src), ac.object_speed)
     t = episode.streams["/state/qpos"].t

@@ -7,6 +7,14 @@ contact (a gap shorter than ``min_gap`` frames does not end it); approach starts
 end-effector last left rest relative to the pelvis (speed above ``rest_speed``: walking carries
 the hands but is not an approach) before the onset, not earlier than
 the end of its previous skill. The task's declared labels are never read.
+
+A skill whose reference object the hands never touch (a place on a table or shelf, a push
+into a target zone) continues the previous skill on its end-effectors with the object those
+hands hold (HumanoidMimicGen's pick -> place): the previous skill then ends when its object
+starts to move (lift-off, the cart rolling), the transfer starts on the next frame, its
+contact onset is the held object reaching the reference object (for a reference without
+collision geometry, a zone, the transfer's start), and its release is the hands letting go
+of the held object.
 """
 
 from __future__ import annotations
@@ -42,6 +50,7 @@ class SegmentParams:
     walk_speed: float  # m/s pelvis speed above which the robot is walking
     min_gap: int  # frames
     closing_window: int = 10  # frames over which an approach must close in on the object
+    object_speed: float = 0.02  # m/s: a held object moving faster has left its support
 
 
 def _contact_mask(tl: Timeline, skill: SkillSpec, p: SegmentParams) -> np.ndarray:
@@ -107,6 +116,13 @@ def segment_skills(tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: Segm
         start = max(free_from[e] for e in skill.end_effectors)
         mask = _close_gaps(_contact_mask(tl, skill, p), p.min_gap)
         hits = np.flatnonzero(mask[start:])
+        held = _holding(out, skill)
+        if not len(hits) and held is not None:
+            seg = _transfer(tl, skill, held, p)
+            out.append(seg)
+            for e in skill.end_effectors:
+                free_from[e] = seg.release + 1
+            continue
         if not len(hits):
             closest = min(float(tl.hand_dist[(e, skill.object)][start:].min()) for e in skill.end_effectors)
             raise SkillGraphError(
@@ -141,6 +157,43 @@ def segment_skills(tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: Segm
             free_from[e] = release + 1
     check_segments(out, where)
     return out
+
+
+def _holding(done: list[Segment], skill: SkillSpec) -> Segment | None:
+    """The last segment on ``skill``'s end-effectors, if it is about another object."""
+    prev = [s for s in done if set(s.end_effectors) & set(skill.end_effectors)]
+    return prev[-1] if prev and prev[-1].object != skill.object else None
+
+
+def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams) -> Segment:
+    """Split ``held`` (a pick whose hands never let go before ``skill``) at its object's
+    motion onset; the rest, to the hands' release, is ``skill`` (see the module docstring)."""
+    obj = held.object
+    if obj not in tl.obj_pos:
+        raise SkillGraphError(f"skill '{skill.name}': '{obj}' is not a movable object, nothing is carried")
+    dt = np.diff(tl.t, prepend=tl.t[0] - (tl.t[1] - tl.t[0]))
+    speed = np.linalg.norm(np.diff(tl.obj_pos[obj], axis=0, prepend=tl.obj_pos[obj][:1]), axis=1) / dt
+    moving = np.flatnonzero(speed[held.contact_onset : held.release + 1] > p.object_speed)
+    if not len(moving):
+        raise SkillGraphError(
+            f"skill '{skill.name}': the hands never touch '{skill.object}' and '{obj}' never moves while "
+            f"'{held.name}' holds it (frames {held.contact_onset}-{held.release})"
+        )
+    lift = held.contact_onset + int(moving[0])
+    release = held.release
+    held.release = held.end = max(held.contact_onset, lift - 1)
+    start = held.release + 1
+    onset = start
+    dist = tl.fixture_dist.get((obj, skill.object))
+    if dist is not None:  # None: the reference has no collision geometry (a zone)
+        touch = np.flatnonzero(dist[start : release + 1] <= p.contact_dist)
+        if not len(touch):
+            raise SkillGraphError(
+                f"skill '{skill.name}': '{obj}' never reaches '{skill.object}' before the hands let go "
+                f"(frames {start}-{release}, closest {float(dist[start : release + 1].min()):.3f} m)"
+            )
+        onset = start + int(touch[0])
+    return Segment(skill.name, list(skill.end_effectors), skill.object, start, onset, release, release)
 
 
 def check_segments(segments: list[Segment], where: str) -> None:

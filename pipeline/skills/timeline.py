@@ -28,7 +28,7 @@ class Timeline:
     obj_pos: dict[str, np.ndarray]  # body -> [N, 3]
     obj_rot: dict[str, np.ndarray]  # body -> [N, 3, 3]
     hand_dist: dict[tuple[str, str], np.ndarray]  # (palm site, body) -> [N] min signed distance
-    fixture_dist: dict[tuple[str, str], np.ndarray]  # (object, fixture) -> [N]
+    fixture_dist: dict[tuple[str, str], np.ndarray]  # (object, fixture) -> [N]; only pairs with geometry
     # Commanded palm poses: the upper-body joint targets of /action applied to the measured
     # state. A press or a squeeze commands the palm deeper than the object lets it go; replaying
     # these (as MimicGen replays actions) reproduces the force, the measured poses do not.
@@ -36,7 +36,7 @@ class Timeline:
     ee_cmd_rot: dict[str, np.ndarray] | None = None
 
 
-def _subtree_geoms(model, root: int) -> list[int]:
+def subtree_geoms(model, root: int) -> list[int]:
     def under(b: int) -> bool:
         while b > 0:
             if b == root:
@@ -89,7 +89,7 @@ def build_timeline(
     sites = {e: mujoco.mj_name2id(model, KIND.mjOBJ_SITE, e) for e in ees}
     bodies = {o: mujoco.mj_name2id(model, KIND.mjOBJ_BODY, o) for o in [*objects, *fixtures]}
     hands = {e: hand_geoms(model, e) for e in ees}
-    geoms = {o: _subtree_geoms(model, bodies[o]) for o in [*objects, *fixtures]}
+    geoms = {o: subtree_geoms(model, bodies[o]) for o in [*objects, *fixtures]}
     tl = Timeline(
         t=stream.t.copy(),
         ee_pos={e: np.zeros((n, 3)) for e in ees}, ee_rot={e: np.zeros((n, 3, 3)) for e in ees},
@@ -97,7 +97,8 @@ def build_timeline(
         pelvis_pos=np.zeros((n, 3)), pelvis_rot=np.zeros((n, 3, 3)),
         obj_pos={o: np.zeros((n, 3)) for o in objects}, obj_rot={o: np.zeros((n, 3, 3)) for o in objects},
         hand_dist={(e, o): np.zeros(n) for e in ees for o in objects},
-        fixture_dist={(o, f): np.zeros(n) for o in objects for f in fixtures if o != f},
+        # Pairs with a geometry-less side (a target zone) have no distance.
+        fixture_dist={(o, f): np.zeros(n) for o in objects for f in fixtures if o != f and geoms[o] and geoms[f]},
     )  # fmt: skip
     action = episode.streams.get("/action")
     if action is not None:

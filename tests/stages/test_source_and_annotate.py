@@ -141,3 +141,16 @@ def test_annotation_override_and_missing_skill(motion_file, tmp_path):
     cfg.annotate_skills.contact_dist_kinematic = -1.0  # nothing ever counts as contact
     with pytest.raises(SkillGraphError, match="skill 'lift_box' never happens"):
         annotate_skills.run(cfg, paths)
+
+
+@pytest.mark.parametrize("task", ["box_lift", "push_button"])
+def test_scripted_demo_succeeds_and_annotation_matches_mujoco_contacts(task, tmp_path):
+    """The scripted source demo succeeds in physics; annotation finds MuJoCo's contact onset
+    and release within 3 frames and the script's approach start within 5 (50 Hz)."""
+    from benchmarks.source_demos import TOLERANCE, demo_report
+
+    report = demo_report(task, tmp_path, profile="smoke")
+    assert report["success"], report
+    for skill, errors in report["errors_frames"].items():
+        for key, err in errors.items():
+            assert abs(err) <= TOLERANCE[key], (skill, key, report)

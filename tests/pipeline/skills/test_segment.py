@@ -118,3 +118,37 @@ def test_overrides_pin_and_shift_and_are_recorded():
         apply_overrides(segs, {"a": {"contact_onset": {"frame": 190}}}, "o")
     with pytest.raises(SkillGraphError, match="unknown skill 'zzz'"):
         apply_overrides(segs, {"zzz": {"release": {"shift": 1}}}, "o")
+
+
+def test_pick_then_place_splits_at_lift_off_and_places_with_the_held_object():
+    """The hands never touch the shelf: placing is the held box reaching it."""
+    tl = timeline(220, {"left_palm": [(20, 60, 170)], "right_palm": [(22, 61, 170)]})
+    box = np.zeros((220, 3))
+    box[100:, 2] = np.minimum(0.2, 0.01 * np.arange(120))  # lifted from frame 100, carried
+    tl.obj_pos["box"] = box
+    tl.obj_pos["shelf"] = np.zeros((220, 3))
+    tl.obj_rot["shelf"] = tl.obj_rot["box"]
+    for e in ("left_palm", "right_palm"):
+        tl.hand_dist[(e, "shelf")] = np.full(220, 0.3)
+    to_shelf = np.full(220, 0.3)
+    to_shelf[150:] = 0.0  # on the shelf from frame 150; hands let go at 170
+    tl.fixture_dist[("box", "shelf")] = to_shelf
+    palms = ["left_palm", "right_palm"]
+    skills = [SkillSpec(name="pick", end_effectors=palms, object="box"),
+              SkillSpec(name="place", end_effectors=palms, object="shelf", after=["pick"])]  # fmt: skip
+    pick, place = segment_skills(tl, skills, build_dag(skills, "t"), P, "t")
+    assert (pick.contact_onset, pick.release) == (61, 100)  # the box leaves its support at 101
+    assert (place.approach_start, place.contact_onset, place.release) == (101, 150, 170)
+
+
+def test_place_that_never_reaches_its_target_is_named():
+    tl = timeline(220, {"left_palm": [(20, 60, 170)]})
+    box = np.zeros((220, 3))
+    box[100:, 2] = 0.1
+    tl.obj_pos["box"] = box
+    tl.hand_dist[("left_palm", "shelf")] = np.full(220, 0.3)
+    tl.fixture_dist[("box", "shelf")] = np.full(220, 0.2)
+    skills = [SkillSpec(name="pick", end_effectors=["left_palm"], object="box"),
+              SkillSpec(name="place", end_effectors=["left_palm"], object="shelf", after=["pick"])]  # fmt: skip
+    with pytest.raises(SkillGraphError, match=r"'box' never reaches 'shelf'"):
+        segment_skills(tl, skills, build_dag(skills, "t"), P, "t")

@@ -27,3 +27,7 @@ hydra:
     subdir: ${hydra.job.override_dirname}
   job:
     chdir: false
+    config:
+      override_dirname:
+        # Shards of one generation run share one sweep folder (one trials/ to merge from).
+        exclude_keys: [generate_demos.shard, generate_demos.num_shards, generate_demos.num_workers]

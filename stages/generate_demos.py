@@ -66,6 +66,11 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     prepare_trials_dir(out.trials, digest)
     make_runner = functools.partial(build_runner, cfg, str(skills), str(source))
     results = run_trials(make_runner, out.trials, gen)
+    if gen.num_shards > 1:  # the merge is a run with num_shards=1: it also runs any trial a shard left
+        done = sum(r.accepted for i, r in results.items() if i % gen.num_shards == gen.shard)
+        print(f"generate_demos {cfg.task.name}: shard {gen.shard}/{gen.num_shards} has {done} accepted trials; "
+              f"merge with generate_demos.num_shards=1")  # fmt: skip
+        return
     chosen, considered = select_accepted(results, gen.num_demos)
     scene = build_scene(cfg.robot, cfg.task, cfg.sim)
     render = write_dataset(

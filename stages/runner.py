@@ -4,6 +4,8 @@ when run by hand, with multirun), validated before any work; one-line errors, ex
     python -m stages.NAME --params params.yaml      # what dvc.yaml runs
     python -m stages.NAME task=push_button profile=smoke
     python -m stages.NAME -m task=box_lift,push_button   # -> artifacts/sweeps/NAME/<overrides>/
+    python -m stages.generate_demos -m generate_demos.shard=0,1 generate_demos.num_shards=2
+        # a sweep over shards only is one run split into jobs: it writes to artifacts/
 """
 
 from __future__ import annotations
@@ -21,6 +23,9 @@ from pipeline.errors import HoiforgeError
 from pipeline.paths import CONF_DIR, resolve
 
 StageFn = Callable[[RootConfig, ArtifactPaths], None]
+# Keys that split one run into jobs: a multirun sweeping only these writes where a plain run
+# writes (conf/config.yaml keeps them out of sweep folder names too).
+SPLIT_KEYS = {"generate_demos.shard", "generate_demos.num_shards", "generate_demos.num_workers"}
 HYDRA_FLAGS = (
     "-m",
     "--multirun",
@@ -80,6 +85,19 @@ def _precheck(argv: list[str]) -> None:
         validate(cfg, source="conf/", choices=choices, overrides=job)
 
 
+def _split_run(argv: list[str]) -> bool:
+    """A multirun whose swept keys are all SPLIT_KEYS (e.g. shards on SLURM)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    if not any(a in ("-m", "--multirun") for a in argv):
+        return False
+    overrides = [a for a in argv if not a.startswith("-") and "=" in a]
+    swept = {
+        ov.get_key_element() for ov in OverridesParser.create().parse_overrides(overrides) if ov.is_sweep_override()
+    }
+    return bool(swept) and swept <= SPLIT_KEYS
+
+
 def _expand(overrides: list[str]) -> list[list[str]]:
     """The jobs of a basic-sweeper multirun (comma-separated values, cartesian product)."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
@@ -118,6 +136,8 @@ def _hydra_main(name: str, fn: StageFn, argv: list[str]) -> None:
     from hydra.types import RunMode
     from omegaconf import DictConfig, OmegaConf
 
+    split = _split_run(argv)
+
     @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
     def _app(raw: DictConfig) -> None:
         hc = HydraConfig.get()
@@ -125,7 +145,8 @@ def _hydra_main(name: str, fn: StageFn, argv: list[str]) -> None:
         choices = OmegaConf.to_container(hc.runtime.choices)
         try:
             cfg = validate(plain, "conf/", choices=choices, overrides=list(hc.overrides.task))
-            root = Path(hc.runtime.output_dir) if hc.mode == RunMode.MULTIRUN else cfg.artifacts_root
+            sweep = hc.mode == RunMode.MULTIRUN and not split
+            root = Path(hc.runtime.output_dir) if sweep else cfg.artifacts_root
             fn(cfg, ArtifactPaths.from_config(root, cfg.task.name))
         except HoiforgeError as exc:
             fail(str(exc))

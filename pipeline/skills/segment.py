@@ -10,11 +10,12 @@ the end of its previous skill. The task's declared labels are never read.
 
 A skill whose reference object the hands never touch (a place on a table or shelf, a push
 into a target zone) continues the previous skill on its end-effectors with the object those
-hands hold (HumanoidMimicGen's pick -> place): the previous skill then ends when its object
-starts to move (lift-off, the cart rolling), the transfer starts on the next frame, its
-contact onset is the held object reaching the reference object (for a reference without
-collision geometry, a zone, the transfer's start), and its release is the hands letting go
-of the held object.
+hands hold (HumanoidMimicGen's pick -> place). When the robot walks while holding it (a carry,
+a push), the walk is locomotion between the two skills: the previous skill ends when the walk
+starts and the transfer starts when the walk ends; without a walk the previous skill ends at
+its object's lift-off. The transfer's contact onset is the held object reaching the reference
+object (for a reference without collision geometry, a zone: the transfer's start), and its
+release is the hands letting go of the held object.
 """
 
 from __future__ import annotations
@@ -118,7 +119,7 @@ def segment_skills(tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: Segm
         hits = np.flatnonzero(mask[start:])
         held = _holding(out, skill)
         if not len(hits) and held is not None:
-            seg = _transfer(tl, skill, held, p)
+            seg = _transfer(tl, skill, held, p, walking)
             out.append(seg)
             for e in skill.end_effectors:
                 free_from[e] = seg.release + 1
@@ -165,9 +166,21 @@ def _holding(done: list[Segment], skill: SkillSpec) -> Segment | None:
     return prev[-1] if prev and prev[-1].object != skill.object else None
 
 
-def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams) -> Segment:
-    """Split ``held`` (a pick whose hands never let go before ``skill``) at its object's
-    motion onset; the rest, to the hands' release, is ``skill`` (see the module docstring)."""
+def _walk_span(walking: np.ndarray, lo: int, hi: int, min_len: int) -> tuple[int, int] | None:
+    """First and last frame of sustained walking (runs of ``min_len`` frames) in [lo, hi]."""
+    runs, run = [], 0
+    for i in range(lo, hi + 1):
+        run = run + 1 if walking[i] else 0
+        if run == min_len:
+            runs.append(i - min_len + 1)
+        if run >= min_len:
+            last = i
+    return (runs[0], last) if runs else None
+
+
+def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams, walking: np.ndarray) -> Segment:
+    """Split ``held`` (a pick whose hands never let go before ``skill``) into the pick and
+    ``skill`` (see the module docstring); a walk in between belongs to neither."""
     obj = held.object
     if obj not in tl.obj_pos:
         raise SkillGraphError(f"skill '{skill.name}': '{obj}' is not a movable object, nothing is carried")
@@ -179,21 +192,28 @@ def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams) -
             f"skill '{skill.name}': the hands never touch '{skill.object}' and '{obj}' never moves while "
             f"'{held.name}' holds it (frames {held.contact_onset}-{held.release})"
         )
-    lift = held.contact_onset + int(moving[0])
     release = held.release
-    held.release = held.end = max(held.contact_onset, lift - 1)
-    start = held.release + 1
+    walk = _walk_span(walking, held.contact_onset, release, p.min_rest)
+    if walk is None:  # placed where it was picked: the pick ends at lift-off
+        held.release = held.end = max(held.contact_onset, held.contact_onset + int(moving[0]) - 1)
+        start = held.release + 1
+    else:  # carried (or pushed) by walking: the pick ends when the walk starts, the place after it
+        held.release = held.end = max(held.contact_onset, walk[0] - 1)
+        start = min(walk[1] + 1, release)
     onset = start
     dist = tl.fixture_dist.get((obj, skill.object))
     if dist is not None:  # None: the reference has no collision geometry (a zone)
-        touch = np.flatnonzero(dist[start : release + 1] <= p.contact_dist)
+        after = dist[held.release + 1 : release + 1]
+        touch = np.flatnonzero(after <= p.contact_dist)
         if not len(touch):
             raise SkillGraphError(
                 f"skill '{skill.name}': '{obj}' never reaches '{skill.object}' before the hands let go "
-                f"(frames {start}-{release}, closest {float(dist[start : release + 1].min()):.3f} m)"
+                f"(frames {held.release + 1}-{release}, closest {float(after.min()):.3f} m)"
             )
-        onset = start + int(touch[0])
-    return Segment(skill.name, list(skill.end_effectors), skill.object, start, onset, release, release)
+        onset = held.release + 1 + int(touch[0])
+        if walk is not None and onset <= walk[1]:  # touched during the walk: the place starts there
+            start = onset
+    return Segment(skill.name, list(skill.end_effectors), skill.object, min(start, onset), onset, release, release)
 
 
 def check_segments(segments: list[Segment], where: str) -> None:

@@ -96,10 +96,11 @@ def _run_from(mask: np.ndarray, start: int) -> tuple[int, int] | None:
 def expected_boundaries(doc: dict, truth: dict, phases: list[dict], n: int, min_gap: int = 3) -> dict[str, dict]:
     """The true (approach_start, contact_onset, release) of each skill in ``doc``'s order.
 
-    Contact from MuJoCo's contacts (every end-effector of the skill touching its object); a
-    skill whose object the hands never touch continues the previous skill's hold (its object's
-    motion onset ends the previous one, the held object touching the reference is the onset);
-    approach from the script: the first step after the last walk before the contact.
+    Contact from MuJoCo's contacts (every end-effector of the skill touching its object);
+    approach from the script: the first step after the last walk before the contact. A skill
+    whose object the hands never touch continues the previous skill's hold: the script's walks
+    while holding separate the two (without one, the held object's motion onset does), and the
+    held object touching the reference is the onset.
     """
     out: dict[str, dict] = {}
     prev: dict[str, dict] = {}  # end-effector -> the last skill's truth
@@ -115,18 +116,24 @@ def expected_boundaries(doc: dict, truth: dict, phases: list[dict], n: int, min_
         )
         held = next((prev[e] for e in ees if e in prev), None)
         if run is None and held is not None:  # a transfer of the held object
-            moves = [a for a, _ in motion.get(held["object"], []) if a > held["contact_onset"]]
-            lift = moves[0] if moves else held["release"] + 1
             release = held["release"]
-            held["release"] = lift - 1
-            start = lift
+            walks = [
+                p for p in phases if p["kind"] == "walk_to" and held["contact_onset"] < p["start_frame"] <= release
+            ]
             touch = contacts.get(f"{held['object']}|{obj}")
+            if walks:  # carried by walking: the script's walk separates the skills
+                held["release"] = walks[0]["start_frame"] - 1
+                start = walks[-1]["end_frame"] + 1
+            else:
+                moves = [a for a, _ in motion.get(held["object"], []) if a > held["contact_onset"]]
+                held["release"] = (moves[0] if moves else release + 1) - 1
+                start = held["release"] + 1
             onset = start
             if touch is not None:
-                mask = _joint([touch], n, 0)
-                r = _run_from(mask, start)
+                r = _run_from(_joint([touch], n, 0), held["release"] + 1)
                 onset = r[0] if r else start
-            t = {"object": held["object"], "approach_start": start, "contact_onset": onset, "release": release}
+            t = {"object": held["object"], "approach_start": min(start, onset), "contact_onset": onset,
+                 "release": release}  # fmt: skip
         else:
             if run is None:
                 raise ValueError(f"skill '{s['name']}': no MuJoCo contact of {'+'.join(ees)} with '{obj}'")

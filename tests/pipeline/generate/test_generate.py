@@ -180,3 +180,27 @@ def test_lerobot_act_loss_falls_on_a_generated_dataset(generated):
         losses.append(loss.item())
     assert all(np.isfinite(losses))
     assert np.mean(losses[-5:]) < 0.6 * np.mean(losses[:5]), losses
+
+
+def test_shards_run_as_separate_jobs_then_merge(annotated, tmp_path):
+    """Shard jobs only add trial files; the merge (a plain run) writes the one dataset."""
+    import shutil
+
+    from stages.runner import _split_run
+
+    assert _split_run(["-m", "generate_demos.shard=0,1", "generate_demos.num_shards=2", "task=box_lift"])
+    assert not _split_run(["-m", "task=box_lift,push_button", "generate_demos.shard=0,1"])
+    assert not _split_run(["generate_demos.shard=1", "generate_demos.num_shards=2"])
+    for part in ("source", "annotate_skills"):
+        shutil.copytree(annotated / TASK / part, tmp_path / TASK / part)
+    paths = ArtifactPaths(tmp_path, TASK)
+    common = (f"task={TASK}", "profile=smoke", "generate_demos.num_demos=1", "generate_demos.max_trials=2")
+    for shard in (0, 1):
+        cfg = load_config(*common, "generate_demos.num_shards=2", f"generate_demos.shard={shard}")
+        generate_demos.run(cfg, paths)
+        assert not paths.generate_demos.stats.exists(), "a shard writes no dataset"
+    shard_runs = load_results(paths.generate_demos.trials)
+    assert sorted(shard_runs) == [0, 1]
+    generate_demos.run(load_config(*common), paths)
+    stats = json.loads(paths.generate_demos.stats.read_text())
+    assert stats["accepted"] == 1 and load_results(paths.generate_demos.trials).keys() == shard_runs.keys()

@@ -453,6 +453,7 @@ sim:
   - 1.0
   - 0.005
   - 0.0001
+  render_samples: 0
 control:
   locomotion:
     solve_hz: 125

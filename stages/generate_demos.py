@@ -34,6 +34,10 @@ from stages.runner import run_stage
 NOT_SHAPING = ("num_demos", "max_trials", "num_workers", "shard", "num_shards", "render", "keep_rejected")
 
 
+def make_env(cfg: RootConfig) -> SimEnv:
+    return SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
+
+
 def build_runner(cfg: RootConfig, skills_path: str, source_path: str) -> TrialRunner:
     scene = build_scene(cfg.robot, cfg.task, cfg.sim)
     env = SimEnv(scene)
@@ -72,9 +76,8 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
               f"merge with generate_demos.num_shards=1")  # fmt: skip
         return
     chosen, considered = select_accepted(results, gen.num_demos)
-    scene = build_scene(cfg.robot, cfg.task, cfg.sim)
     render = write_dataset(
-        SimEnv(scene),
+        functools.partial(make_env, cfg),
         [trial_mcap(out.trials, i) for i in chosen],
         out.episodes,
         out.episode,
@@ -83,6 +86,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         gen.render,
         cfg.sim.dataset_hz,
         cfg.task.prompts,
+        workers=gen.num_workers,
     )
     trials = [results[i] for i in considered]
     reasons = Counter(r.reason for r in trials if not r.accepted)

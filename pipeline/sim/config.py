@@ -15,3 +15,6 @@ class SimConfig:
     dataset_hz: int = MISSING  # policy / LeRobot dataset rate (camera frames too)
     integrator: str = MISSING  # MuJoCo integrator name: euler | implicitfast | rk4
     floor_friction: list[float] = MISSING
+    # Offscreen anti-aliasing samples. Headless rendering runs on the CPU (Mesa), where 4x MSAA
+    # costs 4x the time of a 128 px frame (measured 29 vs 7 ms); policies see small frames.
+    render_samples: int = MISSING

@@ -74,6 +74,7 @@ def build_scene(robot: RobotConfig, task: TaskConfig, sim: SimConfig) -> Scene:
     spec.option.integrator = INTEGRATORS[sim.integrator]
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
+    spec.visual.quality.offsamples = sim.render_samples
     add_floor(spec, sim.floor_friction)
     robot_names = {b.name for b in spec.bodies}
     for entity in [*task.fixtures, *task.objects]:

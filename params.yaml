@@ -458,8 +458,8 @@ control:
   locomotion:
     solve_hz: 125
     gait:
-      single_support_s: 0.4
-      double_support_ratio: 0.25
+      single_support_s: 0.32
+      double_support_ratio: 0.2
       startend_double_support_ratio: 1.0
       single_support_timesteps: 8
       com_height: 0.66

@@ -6,7 +6,7 @@ time and direction. A fall is any robot body but the feet touching the floor, or
 below 0.3 m. The controlled real-time factor is compared with raw ``mj_step`` replaying the same
 controls on the same model in the same run. Writes benchmarks/results/locomotion.json.
 
-    python benchmarks/locomotion.py [--seeds 20] [--scripts walk_0.25,turn_90] [--control-hz 250]
+    python benchmarks/locomotion.py [--seeds 20] [--scripts walk_0.25,turn_90] [--control-hz 250] [KEY=VALUE ...]
 """
 
 from __future__ import annotations
@@ -262,8 +262,10 @@ def main() -> int:
     parser.add_argument("--scripts", default=",".join(s.name for s in SCRIPTS))
     parser.add_argument("--control-hz", type=int, default=None, help="default: conf/sim control_hz")
     parser.add_argument("--out", default=str(ROOT / "benchmarks/results/locomotion.json"))
+    parser.add_argument("overrides", nargs="*", help="config overrides, e.g. control.locomotion.gait.com_height=0.64")
     args = parser.parse_args()
-    cfg = validate(compose(["task=box_lift"]), "conf/")
+    overrides = ["task=box_lift", *args.overrides]
+    cfg = validate(compose(overrides), "conf/", overrides=overrides)
     wanted = args.scripts.split(",")
     unknown = set(wanted) - {s.name for s in SCRIPTS}
     if unknown:

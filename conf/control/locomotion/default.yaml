@@ -3,8 +3,8 @@
 # measured from MuJoCo. The gait and task values are the ones DESIGN.md measured to walk.
 solve_hz: 125  # QP + gait rate (<= the call rate); torques are held in between
 gait:
-  single_support_s: 0.40
-  double_support_ratio: 0.25
+  single_support_s: 0.32  # 0.40 fell 5/20 at 0.4 m/s (commanded up to 0.48); 0.32 s: 20/20
+  double_support_ratio: 0.2
   startend_double_support_ratio: 1.0
   single_support_timesteps: 8
   com_height: 0.66

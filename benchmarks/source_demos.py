@@ -49,7 +49,8 @@ def demo_report(task: str, root: Path, profile: str = "default") -> dict:
     doc = json.loads(paths.annotate_skills.skills.read_text())
     frames = len(episode.streams["/state/qpos"].t)
     truth = true_events(episode, build_scene(cfg.robot, cfg.task, cfg.sim), cfg.annotate_skills.object_speed)
-    errors = annotation_errors(doc, truth, episode.meta.extra["script"], frames)
+    settle = round(cfg.control.facade.walk_to.settle_s * cfg.sim.state_hz)
+    errors = annotation_errors(doc, truth, episode.meta.extra["script"], frames, settle)
     worst = {k: max(abs(e[k]) for e in errors.values()) for k in TOLERANCE}
     return {
         "success": bool(episode.meta.extra.get("success_ever")),

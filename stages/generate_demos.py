@@ -15,12 +15,13 @@ from collections import Counter
 
 from omegaconf import OmegaConf
 
-from pipeline.artifacts.atomic import write_json_atomic, write_text_atomic
+from pipeline.artifacts.atomic import remove_path, write_json_atomic, write_text_atomic
 from pipeline.artifacts.errors import require_file
 from pipeline.artifacts.mcap_episode import read_episode
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.artifacts.skills_file import read_skills
 from pipeline.config.schema import RootConfig
+from pipeline.errors import HoiforgeError
 from pipeline.generate.adapt import plans_from_skills
 from pipeline.generate.dataset import write_dataset
 from pipeline.generate.run import config_digest, prepare_trials_dir, run_trials, select_accepted, trial_mcap
@@ -76,6 +77,14 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
               f"merge with generate_demos.num_shards=1")  # fmt: skip
         return
     chosen, considered = select_accepted(results, gen.num_demos)
+    if not chosen:  # nothing to make a dataset of: the statistics say why, the stage fails
+        for stale in (out.episodes, out.dataset):
+            remove_path(stale)
+        _write_stats(cfg, out, [results[i] for i in considered], [], shaping, {})
+        raise HoiforgeError(
+            f"generate_demos {cfg.task.name}: no trial accepted in {len(considered)} "
+            f"(failures in {out.stats}); no dataset written"
+        )
     render = write_dataset(
         functools.partial(make_env, cfg),
         [trial_mcap(out.trials, i) for i in chosen],
@@ -88,7 +97,17 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         cfg.task.prompts,
         workers=gen.num_workers,
     )
+    _write_stats(cfg, out, [results[i] for i in considered], chosen, shaping, render)
+    reasons = Counter(r.reason for r in (results[i] for i in considered) if not r.accepted)
     trials = [results[i] for i in considered]
+    print(
+        f"generate_demos {cfg.task.name}: {len(chosen)}/{gen.num_demos} accepted in {len(trials)} trials "
+        f"({dict(reasons)})"
+    )
+
+
+def _write_stats(cfg: RootConfig, out, trials: list, chosen: list[int], shaping: dict, render: dict) -> None:
+    gen = cfg.generate_demos
     reasons = Counter(r.reason for r in trials if not r.accepted)
     sim_s = sum(r.sim_s for r in trials)
     wall = sum(getattr(r, "wall_s", 0.0) or 0.0 for r in trials)
@@ -111,10 +130,6 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     })  # fmt: skip
     rows = ["trial,accepted,sim_s,reason"] + [f"{r.trial},{int(r.accepted)},{r.sim_s:.2f},{r.reason}" for r in trials]
     write_text_atomic(out.plots, "\n".join(rows) + "\n")
-    print(
-        f"generate_demos {cfg.task.name}: {len(chosen)}/{gen.num_demos} accepted in {len(trials)} trials "
-        f"({dict(reasons)})"
-    )
 
 
 if __name__ == "__main__":

@@ -104,3 +104,42 @@ examples:
   - name: on_board_1_tilted_20_deg  # cos 20 = 0.94 < 0.95
     success: false
     objects: {box: {pos: [0.55, -0.83, 0.659], euler_deg: [20.0, 0.0, 90.0]}}
+# Scripted source demonstration (pipeline/task/demo.py). Box frame (yaw 180): local +x points
+# to world -x (toward the robot), local +y to world -y, so the left palm is at local -y. Shelf
+# frame (yaw 90): local +x points to world +y (toward the table), local +y to world -x.
+# The palms grip the box from above, like suction cups (palm adhesion pulls the box up along
+# the contact normal): the 2 cm handles are too small for the 3.5 cm hand capsules, and a
+# side grip slides out (MuJoCo's soft friction creeps under load). Each hand capsule is rolled
+# 90 deg (its 14 deg slant then points up) and pitched 10 deg down, so it lies nearly flat on
+# the top (a line contact: the box does not swing) with the wrist 2 cm higher, clear of the
+# box's near edge. The vertical budget is tight: box 0.12 m + hands on top 7 cm + wrists 2 cm
+# must pass under board_2 (0.944 m) at the rack yet leave the table top (0.72 m).
+demo:
+  steps:
+    - {label: approach, walk_to: {object: box, pos: [0.35, 0.0], yaw_deg: 180.0}}
+    # The raised hands are above the box already: they move over its top, 5.5 cm clear.
+    - {label: pre_contact, reach: {object: box, palms: {left_palm: [0.03, -0.08, 0.15], right_palm: [0.03, 0.08, 0.15]},
+                                   orient: {left_palm: [90.0, 0.0, -170.0], right_palm: [-90.0, 0.0, 170.0]}}}
+    # Capsule centres 1 cm below touching the top (0.06 + 0.035): pressed on, then blocked.
+    - {label: contact, reach: {object: box, palms: {left_palm: [0.03, -0.08, 0.085], right_palm: [0.03, 0.08, 0.085]},
+                               orient: {left_palm: [90.0, 0.0, -170.0], right_palm: [-90.0, 0.0, 170.0]}, tolerance: 0.03}}
+    - {label: grasp, grasp: {left: 1.0, right: 1.0}}
+    # 3.5 cm up (tolerance 1 cm: it must really lift). Walking lowers the pelvis to 0.75 m and
+    # the box settles in the grip, so it brushes the table top for the first steps; higher,
+    # the wrists meet board_2 at the rack.
+    - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.035], right_palm: [0.0, 0.0, 0.035]}, tolerance: 0.01}}
+    # One walk (turn right and step to the rack), as generation walks between skills: the box
+    # arrives 0.36 m ahead of the pelvis, over board_1, 7.5 cm right of the rack's centre: the
+    # turn sweeps it 1-2 cm past the right front post, the settling sway stays off the left
+    # one. A slower turn (0.35 rad/s, not 0.5) overshoots the heading less while settling.
+    - {label: carry, walk_to: {object: shelf, pos: [0.45, 0.075], yaw_deg: -180.0, max_speed: [0.3, 0.15, 0.35]}}
+    # Palms (3 cm nearer than the box centre) 0.11 m behind the board's front edge: the box
+    # centre ends 0.11 m in, its footprint on the board. They aim 2 cm below resting on the
+    # placed box's top, pressing the hanging (tilted) box flat onto the board.
+    - {label: place, reach: {object: shelf, palms: {left_palm: [0.07, -0.08, 0.725], right_palm: [0.07, 0.08, 0.725]},
+                             tolerance: 0.05}}
+    - {label: release, grasp: {left: 0.0, right: 0.0}}
+    # Back toward the robot and up, between the boards: the forearms clear the box's near edge.
+    - {label: retreat, reach: {object: shelf, palms: {left_palm: [0.20, -0.10, 0.80], right_palm: [0.20, 0.10, 0.80]},
+                               tolerance: 0.04}}
+    - {label: hold, hold: 1.0}

@@ -7,11 +7,13 @@
 # 0.95) AND both hands > 0.10 m from the drill origin AND drill in contact with table_target.
 # Table (factory_ergo_table; size not published): 0.7 x 1.2 m, top at 0.72 m, as in box_lift.
 # Drill (powerdrill_b01; size and mass not published): a 1.3 kg composite rigid body, origin at
-# the centre of its 4.5 x 4 x 12 cm handle (a palm grasps it there); battery 11 x 8 x 6 cm
+# the centre of its 4.5 x 4 x 12 cm handle; battery 11 x 8 x 6 cm
 # below, motor cylinder (r 3.5 cm, 18 cm long, along +x) above, chuck in front; 25 cm tall,
 # bottom 0.12 m below the origin, stands upright on its battery.
 # Differences: the hands-far term measures from the drill origin at the handle centre (the
-# published origin is not known); rubber right palm instead of a Dex3 hand.
+# published origin is not known), plus "no palm touches the drill" (the palm holds the drill
+# on top of its motor, far from that origin, see the demo); rubber right palm instead of a
+# Dex3 hand; stiff drill contacts with torsional friction.
 name: drill_pnp
 description: Pick up the drill from one table and stand it on the table to the left.
 prompts:
@@ -53,11 +55,18 @@ objects:
     randomize: {x: [-0.02, 0.02], y: [-0.05, 0.05], yaw_deg: [-9.0, 9.0]}
     mass: 1.3
     friction: [1.0, 0.005, 0.0001]
+    # Stiff contacts, as in drill_lift (priority 1: used against the palm and the tables): a
+    # drill hanging from one palm contact would otherwise creep over it and tilt away.
+    solimp: [0.99, 0.999, 0.001, 0.5, 2.0]
+    # Torsional friction (condim 4, 5 mm): without it the drill spins freely under the single
+    # fingertip contact and, tilted, rolls around the motor (measured: the contact walked 6 cm
+    # in 6 s of holding still; with it 1 cm).
+    condim: 4
     geoms:
-      - {name: handle, type: box, size: [0.0225, 0.02, 0.06], rgba: [0.15, 0.15, 0.15, 1]}
-      - {name: battery, type: box, size: [0.055, 0.04, 0.03], pos: [0.005, 0.0, -0.09], rgba: [0.1, 0.1, 0.1, 1]}
-      - {name: motor, type: cylinder, size: [0.035, 0.09], pos: [0.04, 0.0, 0.095], euler_deg: [0.0, 90.0, 0.0], rgba: [0.95, 0.55, 0.1, 1]}
-      - {name: chuck, type: cylinder, size: [0.015, 0.025], pos: [0.155, 0.0, 0.095], euler_deg: [0.0, 90.0, 0.0], rgba: [0.55, 0.55, 0.55, 1]}
+      - {name: handle, type: box, size: [0.0225, 0.02, 0.06], rgba: [0.15, 0.15, 0.15, 1], priority: 1}
+      - {name: battery, type: box, size: [0.055, 0.04, 0.03], pos: [0.005, 0.0, -0.09], rgba: [0.1, 0.1, 0.1, 1], priority: 1}
+      - {name: motor, type: cylinder, size: [0.035, 0.09], pos: [0.04, 0.0, 0.095], euler_deg: [0.0, 90.0, 0.0], rgba: [0.95, 0.55, 0.1, 1], priority: 1}
+      - {name: chuck, type: cylinder, size: [0.015, 0.025], pos: [0.155, 0.0, 0.095], euler_deg: [0.0, 90.0, 0.0], rgba: [0.55, 0.55, 0.55, 1], priority: 1}
     sites:
       - {name: bottom, pos: [0.0, 0.0, -0.12]}
       - {name: tip, pos: [0.18, 0.0, 0.095]}
@@ -75,6 +84,9 @@ success:
       - static: {body: drill}
       - upright: {body: drill, min_cos: 0.95}
       - hands_far: {body: drill, min_dist: 0.10}
+      # Released: the palm holds the drill on top of the motor, 0.24 m from the origin at the
+      # handle centre, so hands_far alone holds while the drill is still carried.
+      - not: {grasped: {body: drill}}
       - contact: {a: drill, b: table_target}
 # Constructed states (world coordinates of the nominal layout; table_target top at 0.72 m,
 # its near edge at y = 0.85). "Placed" puts the drill bottom 1 mm into the top.
@@ -94,3 +106,31 @@ examples:
     success: false
     robot: {pos: [0.0, 0.55], yaw_deg: 90.0, joints: {left_shoulder_pitch_joint: 0.1, right_shoulder_pitch_joint: 0.1, left_shoulder_roll_joint: 0.0, right_shoulder_roll_joint: 0.0, left_elbow_joint: -0.1, right_elbow_joint: -0.1}}  # forearms level
     objects: {drill: {pos: [0.156, 0.87, 0.838], yaw_deg: 90.0}}
+# Scripted source demonstration (pipeline/task/demo.py). The pick is drill_lift's (poses in the
+# drill's frame, see there): the fingertip adheres on top of the motor and the drill hangs
+# plumb under it, which is also how it is set down upright. The place is in table_target's
+# frame (yaw -90: local +x points to world -y, toward the robot's start; local +y to world +x).
+demo:
+  steps:
+    - {label: approach, walk_to: {object: drill, pos: [-0.34, 0.14], yaw_deg: 0.0}}
+    - {label: raise, reach: {object: drill, palms: {right_palm: [-0.111, -0.06, 0.311]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.04}}
+    - {label: pre_contact, reach: {object: drill, palms: {right_palm: [-0.011, -0.02, 0.261]}, orient: {right_palm: [0.0, 60.0, 0.0]}}}
+    - {label: contact, reach: {object: drill, palms: {right_palm: [-0.011, -0.02, 0.201]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.02}}
+    - {label: grasp, grasp: {right: 1.0}}
+    # Up 12 cm and 8 cm back: the battery clears the table by ~7 cm, close to the body.
+    - {label: lift, move: {palms: {right_palm: [-0.08, 0.0, 0.12]}}}
+    # World ~(-0.14, 0.70), facing +y: 0.15 m before the target table's edge (y 0.85) with the
+    # drill hanging ~0.25 m ahead of the pelvis and 0.14 m to its right, over the top.
+    - {label: carry, walk_to: {object: table_target, pos: [0.50, -0.14], yaw_deg: 180.0}}
+    # Fingers forward (world +y) and 30 deg down as in the pick: [0, -60, 180] in this frame is
+    # world Rz(90) Ry(60). Palm site over world ~(0.02, 0.965): the drill lands ~15 cm inside
+    # the edge. Hanging, the palm site is 0.242 m above the drill origin, so the drill just
+    # touches the top (origin at 0.84) with the palm at 1.082: 4 cm above that first, then
+    # 1.7 cm below it, so the drill is pressed onto its battery (standing it up straight) while
+    # the adhesion still holds. Deeper, the arm pushes the robot back and drags the drill.
+    - {label: pre_place, reach: {object: table_target, palms: {right_palm: [0.235, 0.02, 1.12]}, orient: {right_palm: [0.0, -60.0, 180.0]}, tolerance: 0.03}}
+    - {label: place, reach: {object: table_target, palms: {right_palm: [0.235, 0.02, 1.065]}, orient: {right_palm: [0.0, -60.0, 180.0]}, tolerance: 0.03}}
+    - {label: release, grasp: {right: 0.0}}
+    # The fingertip springs off the motor as the adhesion stops; 15 cm up, clear of the drill.
+    - {label: retreat, move: {palms: {right_palm: [0.0, 0.0, 0.15]}}}
+    - {label: hold, hold: 1.0}

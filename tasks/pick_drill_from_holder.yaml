@@ -15,8 +15,10 @@
 # (radius kept) 14.4 cm long, 35 cm tall, 1.3 kg, origin at the handle centre (bottom
 # 0.18 m below). Its bottom sits at holder - 0.24 m = 0.56 m (handle 0.65-0.83 m).
 # Differences: the published offset (-0.14, -0.055, -0.24) is applied to the drill's bottom
-# (its origin is 0.18 m higher); the holder's near-zero friction has no effect in MuJoCo's
-# max rule (the drill's 1.0 is used), as in the published scene; rubber right palm.
+# (its origin is 0.18 m higher); the holder's near-zero friction has no effect (the drill's
+# geoms have contact priority, so its 1.0 is used, as MuJoCo's max rule does in the published
+# scene); rubber right palm holding the drill from the top of the motor (see the demo); stiff
+# drill contacts with torsional friction.
 name: pick_drill_from_holder
 description: Take the drill out of its holder with the right hand.
 prompts:
@@ -65,11 +67,16 @@ objects:
     placement: {relative_to: holder/mount, pos: [-0.14, -0.055, -0.0595], yaw_deg: 0.0}
     mass: 1.3
     friction: [1.0, 0.005, 0.0001]
+    # Stiff contacts and torsional friction, as in drill_lift (priority 1: used against the palm
+    # and the holder): a drill hanging from one palm contact would otherwise creep over it,
+    # spin and tilt away.
+    solimp: [0.99, 0.999, 0.001, 0.5, 2.0]
+    condim: 4
     geoms:
-      - {name: handle, type: box, size: [0.018, 0.02, 0.09], rgba: [0.15, 0.15, 0.15, 1]}
-      - {name: battery, type: box, size: [0.044, 0.04, 0.045], pos: [0.004, 0.0, -0.135], rgba: [0.1, 0.1, 0.1, 1]}
-      - {name: motor, type: cylinder, size: [0.035, 0.072], pos: [0.032, 0.0, 0.125], euler_deg: [0.0, 90.0, 0.0], rgba: [0.95, 0.55, 0.1, 1]}
-      - {name: chuck, type: cylinder, size: [0.015, 0.02], pos: [0.124, 0.0, 0.125], euler_deg: [0.0, 90.0, 0.0], rgba: [0.55, 0.55, 0.55, 1]}
+      - {name: handle, type: box, size: [0.018, 0.02, 0.09], rgba: [0.15, 0.15, 0.15, 1], priority: 1}
+      - {name: battery, type: box, size: [0.044, 0.04, 0.045], pos: [0.004, 0.0, -0.135], rgba: [0.1, 0.1, 0.1, 1], priority: 1}
+      - {name: motor, type: cylinder, size: [0.035, 0.072], pos: [0.032, 0.0, 0.125], euler_deg: [0.0, 90.0, 0.0], rgba: [0.95, 0.55, 0.1, 1], priority: 1}
+      - {name: chuck, type: cylinder, size: [0.015, 0.02], pos: [0.124, 0.0, 0.125], euler_deg: [0.0, 90.0, 0.0], rgba: [0.55, 0.55, 0.55, 1], priority: 1}
     sites:
       - {name: bottom, pos: [0.0, 0.0, -0.18]}
       - {name: tip, pos: [0.144, 0.0, 0.125]}
@@ -98,3 +105,26 @@ examples:
   - name: lifted_not_grasped
     success: false
     objects: {drill: {pos: [0.46, -0.055, 0.85]}}
+# Scripted source demonstration (pipeline/task/demo.py), poses in the drill's frame (yaw 0: local
+# axes are world axes, +x toward the holder's back plate). As in drill_lift (see there) the
+# right fingertip adheres on top of the motor above the centre of mass (x 0.016, 0.9 cm below
+# the handle centre, here) and the drill hangs plumb from it; fingers down and 30 deg forward.
+# Palm site = tip (0.016, 0, 0.195 = motor top 0.16 + capsule radius 0.035) - (0.035, 0.02,
+# -0.061) = (-0.019, -0.02, 0.256). The back plate's top (holder origin, 0.8 m) is 10 cm below
+# the motor top, behind the drill: the hand comes from the robot's side, above it.
+demo:
+  steps:
+    # drill_lift's stance: 0.34 m behind the drill, 0.14 m to its left (the hand works in front
+    # of the chest). The dock's front edge is then 0.26 m ahead of the pelvis.
+    - {label: approach, walk_to: {object: drill, pos: [-0.34, 0.14], yaw_deg: 0.0}}
+    # Above and behind the drill first, so the hand never sweeps through it.
+    - {label: raise, reach: {object: drill, palms: {right_palm: [-0.119, -0.06, 0.341]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.04}}
+    - {label: pre_contact, reach: {object: drill, palms: {right_palm: [-0.019, -0.02, 0.291]}, orient: {right_palm: [0.0, 60.0, 0.0]}}}
+    # The target is 2.5 cm inside the motor: the fingertip is stopped on it and presses, and a
+    # replay that falls short of the source still touches.
+    - {label: contact, reach: {object: drill, palms: {right_palm: [-0.019, -0.02, 0.231]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.02}}
+    - {label: grasp, grasp: {right: 1.0}}
+    # Up 12 cm (the battery clears the 3 cm lips by ~8 cm) and 3 cm back, out of the holder;
+    # further back, the hanging battery (0.65-0.74 m high) swings into the hips.
+    - {label: lift, move: {palms: {right_palm: [-0.03, 0.0, 0.12]}}}
+    - {label: hold, hold: 1.0}

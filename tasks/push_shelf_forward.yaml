@@ -102,3 +102,36 @@ examples:
     objects:
       cart: {pos: [3.9, 0.0, 0.3], euler_deg: [40.0, 0.0, 180.0]}
       box: {relative_to: cart/top, pos: [0.0, 0.0, 0.0]}
+# Scripted source demonstration (pipeline/task/demo.py), poses in the cart's frame (yaw 180:
+# local +x points to world -x, toward the robot; the handle bar is at local x 0.385, 0.935 m
+# high, its near face at 0.40). The pelvis stands 0.83 m behind the cart origin (0.43 m behind
+# the bar): the palms reach the bar 0.33 m ahead of it with the elbows bent, and the toes
+# stay clear of the front wheels (local x 0.38) while the gait steps.
+demo:
+  steps:
+    - {label: approach, walk_to: {object: cart, pos: [0.83, 0.0], yaw_deg: 180.0}}
+    # Hands up in front of the chest, wide (the arms do not cross on the way in), 0.24 m ahead
+    # of the pelvis (closer, the forearms jam against the torso); then 6.5 cm short of
+    # touching the bar, and 1 cm past touching it (pressed on, then blocked).
+    - {label: raise, reach: {object: cart, palms: {left_palm: [0.59, -0.18, 0.93], right_palm: [0.59, 0.18, 0.93]},
+                             orient: {left_palm: [0.0, 0.0, 180.0], right_palm: [0.0, 0.0, 180.0]}}}
+    # Fingers forward: the hand capsules' tips (10.5 cm ahead of the palm sites) touch the bar's
+    # near face. Palms 0.2 m apart near the middle: a wider grip couples the cart's yaw into
+    # the gait and the robot steps into a wheel.
+    - {label: pre_contact, reach: {object: cart, palms: {left_palm: [0.56, -0.10, 0.935], right_palm: [0.56, 0.10, 0.935]},
+                                   orient: {left_palm: [0.0, 0.0, 180.0], right_palm: [0.0, 0.0, 180.0]}, tolerance: 0.03}}
+    - {label: contact, reach: {object: cart, palms: {left_palm: [0.495, -0.10, 0.935], right_palm: [0.495, 0.10, 0.935]},
+                               orient: {left_palm: [0.0, 0.0, 180.0], right_palm: [0.0, 0.0, 180.0]}, tolerance: 0.03}}
+    # Half adhesion (75 N a palm) keeps the palms on the bar and the cart in line; the push
+    # itself is the palms' normal force (a 5 N rolling resistance).
+    - {label: grasp, grasp: {left: 0.5, right: 0.5}}
+    # Straight ahead 2.5 m (the nominal cart-to-target distance) in the cart's frame at the
+    # step's start: no turn and no side-step while pushing (a turn couples the cart's inertia
+    # into the gait); the randomized layouts leave the cart within 0.2 m of the zone centre.
+    # At 0.2 m/s (not the facade's 0.3) the robot does not step into the cart (8/8 seeds
+    # against 6/8).
+    - {label: push, walk_to: {object: cart, pos: [-1.67, 0.0], yaw_deg: 180.0, max_speed: [0.2, 0.15, 0.5]}}
+    - {label: release, grasp: {left: 0.0, right: 0.0}}
+    - {label: retreat, reach: {object: cart, palms: {left_palm: [0.60, -0.10, 0.935], right_palm: [0.60, 0.10, 0.935]},
+                               tolerance: 0.04}}
+    - {label: hold, hold: 1.0}

@@ -184,6 +184,21 @@ class TrialRunner:
         result.detail = f"{'+'.join(names)}: {motion.reason}"
         return False
 
+    def _held_objects(self) -> list[str]:
+        """Task objects a palm holds now (grasp signal on and the hand touching it)."""
+        env, c = self.env, self.controller
+        if not np.any(c.action.grasp > 0.0):
+            return []
+        touching = {(ct.body1, ct.body2) for ct in env.contacts()}
+        touching |= {(b, a) for a, b in touching}
+        robot = {env.model.body(b).name for b in env.scene.robot.body_ids}
+        out = []
+        for obj in env.scene.task.objects:
+            bodies = {env.model.body(b).name for b in env.scene.entities[obj.name].subtree_body_ids}
+            if any((r, b) in touching for r in robot for b in bodies):
+                out.append(obj.name)
+        return out
+
     def _path_blocked(self, goal) -> str:
         """Sphere-model check of the straight walk to ``goal`` (the current body pose slid
         along the base path): a reason when it collides."""
@@ -194,7 +209,12 @@ class TrialRunner:
         end[a : a + 2] = goal[:2]
         end[a + 3 : a + 7] = yaw_quat(goal[2])
         self.checker.set_world(env.data)
+        held = self._held_objects()
+        for obj in held:  # carried along: the straight-slide check would leave it behind
+            self.checker.allowed[:, self.checker._targets(obj)] = True
         path = self.checker.check_path(np.stack([start, end]))
+        if held:
+            self.checker.reset_contacts()
         if path.collides:
             i = int(np.flatnonzero(path.samples.collides)[0])
             return f"walk to ({goal[0]:.2f}, {goal[1]:.2f}): {path.samples.reason(i)}"

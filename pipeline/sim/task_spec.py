@@ -147,6 +147,10 @@ def _add_geoms(spec, body, owner: str, geoms, entity: EntitySpec, mass, where: s
             kwargs["meshname"] = mesh_name
         else:
             kwargs["size"] = list(g.size) + [0.0] * (3 - len(g.size))
+        if entity.solimp is not None:
+            if len(entity.solimp) != 5:
+                raise ConfigError(f"{where}: solimp needs 5 values (MuJoCo's solimp)")
+            kwargs["solimp"] = list(entity.solimp)
         if not g.collide:
             kwargs["density"] = 0.0
         elif mass is not None and total > 0:

@@ -43,6 +43,9 @@ class Segment:
         ("approach_start", "contact_onset", "release"), True))  # fmt: skip
 
 
+PLACE_CLOSING = 0.005  # m over closing_window frames: a held object moving toward its place
+
+
 @dataclass
 class SegmentParams:
     contact_dist: float  # m
@@ -166,6 +169,11 @@ def _holding(done: list[Segment], skill: SkillSpec) -> Segment | None:
     return prev[-1] if prev and prev[-1].object != skill.object else None
 
 
+def _hand_speed(tl: Timeline, ee: str, dt: np.ndarray) -> np.ndarray:
+    """Palm speed relative to the pelvis (m/s)."""
+    return np.linalg.norm(np.diff(tl.ee_body[ee], axis=0, prepend=tl.ee_body[ee][:1]), axis=1) / dt
+
+
 def _walk_span(walking: np.ndarray, lo: int, hi: int, min_len: int) -> tuple[int, int] | None:
     """First and last frame of sustained walking (runs of ``min_len`` frames) in [lo, hi]."""
     runs, run = [], 0
@@ -193,26 +201,53 @@ def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams, w
             f"'{held.name}' holds it (frames {held.contact_onset}-{held.release})"
         )
     release = held.release
-    walk = _walk_span(walking, held.contact_onset, release, p.min_rest)
+    dist = tl.fixture_dist.get((obj, skill.object))  # None: the reference has no geometry (a zone)
+    onset = None
+    if dist is not None:
+        touch = np.flatnonzero(dist[held.contact_onset : release + 1] <= p.contact_dist)
+        touch = touch[touch > int(moving[0])]  # after it left its support
+        if not len(touch):
+            closest = float(dist[held.contact_onset : release + 1].min())
+            raise SkillGraphError(
+                f"skill '{skill.name}': '{obj}' never reaches '{skill.object}' before the hands let go "
+                f"(frames {held.contact_onset}-{release}, closest {closest:.3f} m)"
+            )
+        onset = held.contact_onset + int(touch[0])
+    # The carrying walk: sustained walking before the object reaches its place (a whole-body
+    # place moves the pelvis too, after that).
+    walk = _walk_span(walking, held.contact_onset, (onset - 1) if onset is not None else release, p.min_rest)
     if walk is None:  # placed where it was picked: the pick ends at lift-off
         held.release = held.end = max(held.contact_onset, held.contact_onset + int(moving[0]) - 1)
         start = held.release + 1
     else:  # carried (or pushed) by walking: the pick ends when the walk starts, the place after it
-        held.release = held.end = max(held.contact_onset, walk[0] - 1)
+        base = np.linalg.norm(np.diff(tl.pelvis_pos[:, :2], axis=0, prepend=tl.pelvis_pos[:1, :2]), axis=1) / dt
+        first = walk[0]  # back to where the pelvis set off (the weight shift before the first step)
+        while first > held.contact_onset + 1 and base[first - 1] > 0.25 * p.walk_speed:
+            first -= 1
+        held.release = held.end = max(held.contact_onset, first - 1)
         start = min(walk[1] + 1, release)
-    onset = start
-    dist = tl.fixture_dist.get((obj, skill.object))
-    if dist is not None:  # None: the reference has no collision geometry (a zone)
-        after = dist[held.release + 1 : release + 1]
-        touch = np.flatnonzero(after <= p.contact_dist)
-        if not len(touch):
-            raise SkillGraphError(
-                f"skill '{skill.name}': '{obj}' never reaches '{skill.object}' before the hands let go "
-                f"(frames {held.release + 1}-{release}, closest {float(after.min()):.3f} m)"
-            )
-        onset = held.release + 1 + int(touch[0])
-        if walk is not None and onset <= walk[1]:  # touched during the walk: the place starts there
-            start = onset
+        # The place starts when a hand sets off after the walk (it may first stand and settle).
+        stop = onset if onset is not None else release
+        moves = []
+        # Toward the place (the held object closing in by 5 mm over the window): the sway of
+        # settling after the walk is not a move.
+        toward = (
+            np.ones(len(tl.t), bool)
+            if dist is None
+            else np.concatenate([dist[p.closing_window :], np.full(p.closing_window, dist[-1])]) < dist - PLACE_CLOSING
+        )
+        for e in skill.end_effectors:
+            speed = _hand_speed(tl, e, dt)
+            first = _first_move((speed >= p.rest_speed)[start : stop + 1] & toward[start : stop + 1], p.min_rest)
+            if first is not None:
+                i = start + first
+                while i > start and speed[i - 1] > 0.25 * p.rest_speed:
+                    i -= 1
+                moves.append(i)
+        if moves:
+            start = min(moves)
+    if onset is None:
+        onset = start
     return Segment(skill.name, list(skill.end_effectors), skill.object, min(start, onset), onset, release, release)
 
 

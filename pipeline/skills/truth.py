@@ -93,7 +93,9 @@ def _run_from(mask: np.ndarray, start: int) -> tuple[int, int] | None:
     return a, (a + int(off[0]) - 1 if len(off) else len(mask) - 1)
 
 
-def expected_boundaries(doc: dict, truth: dict, phases: list[dict], n: int, min_gap: int = 3) -> dict[str, dict]:
+def expected_boundaries(
+    doc: dict, truth: dict, phases: list[dict], n: int, settle_frames: int = 0, min_gap: int = 3
+) -> dict[str, dict]:
     """The true (approach_start, contact_onset, release) of each skill in ``doc``'s order.
 
     Contact from MuJoCo's contacts (every end-effector of the skill touching its object);
@@ -123,7 +125,13 @@ def expected_boundaries(doc: dict, truth: dict, phases: list[dict], n: int, min_
             touch = contacts.get(f"{held['object']}|{obj}")
             if walks:  # carried by walking: the script's walk separates the skills
                 held["release"] = walks[0]["start_frame"] - 1
-                start = walks[-1]["end_frame"] + 1
+                # the place starts with the first hand motion after the walk; with none
+                # before the release (a push), where the walk stopped (its settling excluded)
+                end = walks[-1]["end_frame"]
+                motion_steps = [
+                    p for p in phases if p["kind"] in ("reach", "move") and end < p["start_frame"] <= release
+                ]
+                start = motion_steps[0]["start_frame"] if motion_steps else end + 1 - settle_frames
             else:
                 moves = [a for a, _ in motion.get(held["object"], []) if a > held["contact_onset"]]
                 held["release"] = (moves[0] if moves else release + 1) - 1
@@ -149,8 +157,11 @@ def expected_boundaries(doc: dict, truth: dict, phases: list[dict], n: int, min_
     return out
 
 
-def annotation_errors(doc: dict, truth: dict, phases: list[dict], n: int) -> dict[str, dict[str, int]]:
-    """Annotated minus true frame of each boundary, per skill."""
-    expected = expected_boundaries(doc, truth, phases, n)
+def annotation_errors(
+    doc: dict, truth: dict, phases: list[dict], n: int, settle_frames: int = 0
+) -> dict[str, dict[str, int]]:
+    """Annotated minus true frame of each boundary, per skill. ``settle_frames``: how long the
+    controller stands after a walk before it reports it done."""
+    expected = expected_boundaries(doc, truth, phases, n, settle_frames)
     keys = ("approach_start", "contact_onset", "release")
     return {s["name"]: {k: int(s[k]) - int(expected[s["name"]][k]) for k in keys} for s in doc["skills"]}

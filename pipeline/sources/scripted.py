@@ -9,6 +9,7 @@ them.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -45,6 +46,9 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
         obj = getattr(getattr(step, given[0]), "object", None)
         if obj is not None and obj not in entities:
             raise ConfigError(f"{where}: demo.steps[{i}].{given[0]}.object: unknown entity '{obj}'")
+        speed = step.walk_to.max_speed if step.walk_to is not None else None
+        if speed is not None and (len(speed) != 3 or min(speed) <= 0):
+            raise ConfigError(f"{where}: demo.steps[{i}].walk_to.max_speed: give 3 positive values [vx, vy, yaw rate]")
 
 
 def _yaw_matrix(yaw: float) -> np.ndarray:
@@ -119,7 +123,13 @@ def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
         w = step.walk_to
         pos, yaw = _object_frame(env, w.object)
         goal = pos + rotate_z(np.array([w.pos[0], w.pos[1], 0.0]), yaw)
-        return c.walk_to(float(goal[0]), float(goal[1]), yaw + math.radians(w.yaw_deg), timeout_s=30.0)
+        default = c.cfg.walk_to
+        if w.max_speed is not None:  # this walk only
+            c.cfg.walk_to = dataclasses.replace(default, max_speed=[float(v) for v in w.max_speed])
+        try:
+            return c.walk_to(float(goal[0]), float(goal[1]), yaw + math.radians(w.yaw_deg), timeout_s=30.0)
+        finally:
+            c.cfg.walk_to = default
     if step.reach is not None:
         pos, yaw = _object_frame(env, step.reach.object)
         frame = _yaw_matrix(yaw)

@@ -4,11 +4,16 @@ Steps run in order through the controller facade. Poses are given in a reference
 frame (its position and yaw at the start of the step), so the same script adapts to the
 sampled layout:
 
-- ``walk_to``: pelvis goal ``pos`` [x, y] and heading ``yaw_deg`` in ``object``'s frame.
+- ``walk_to``: pelvis goal ``pos`` [x, y] and heading ``yaw_deg`` in ``object``'s frame;
+  optional ``max_speed`` [vx, vy, yaw rate] (m/s, rad/s) caps the facade's
+  ``walk_to.max_speed`` for this walk (a push or a carry that needs slower steps). The upper
+  body holds its joint targets and the grasp signals stay as they are, so a walk after a
+  grasp carries or pushes what the palms hold.
 - ``reach``: ``palms`` {site: [x, y, z]} in ``object``'s frame; optional ``orient`` {site:
   [rx, ry, rz] deg} palm orientations in that frame, and ``tolerance`` (m).
 - ``move``: ``palms`` {site: [dx, dy, dz]} world offsets from the palms' last targets (lift,
-  push; a squeeze stays a squeeze), or from where they are if they had none.
+  push; a squeeze stays a squeeze), or from where they are if they had none. A walk does not
+  move those targets: after a ``walk_to``, give a ``reach`` first.
 - ``grasp``: adhesion signals {left, right} in [0, 1].
 - ``hold``: stand for ``seconds``.
 
@@ -26,6 +31,8 @@ class WalkToStep:
     object: str
     pos: list[float]
     yaw_deg: float = 0.0
+    # Optional speed caps for this walk, [vx, vy, yaw rate] (m/s, rad/s); None: the facade's.
+    max_speed: list[float] | None = None
 
 
 @dataclass

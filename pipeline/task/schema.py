@@ -98,6 +98,11 @@ class EntitySpec:
     # Contact dimensionality of its geoms: 3 (sliding friction, MuJoCo's default), 4 (plus
     # torsional: a box held between two palms does not pivot) or 6 (plus rolling).
     condim: int = 3
+    # Contact impedance of its geoms (MuJoCo solimp, 5 values); None: MuJoCo's default. Used in
+    # a contact when its geoms have the higher priority (``priority: 1``). MuJoCo's friction is
+    # soft: under a steady load a held object creeps over the palm at a speed proportional to
+    # the constraint's regularization, which [0.99, 0.999, 0.001, 0.5, 2] cuts about tenfold.
+    solimp: list[float] | None = None
     geoms: list[GeomSpec] = field(default_factory=list)
     sites: list[SiteSpec] = field(default_factory=list)
     bodies: list[BodySpec] = field(default_factory=list)

@@ -23,6 +23,10 @@ from pipeline.sim.spatial import yaw_quat
 from pipeline.skills.dag import SkillDAG
 from pipeline.task.success import SuccessEvaluator
 
+# Lateral offsets (m) of the one detour waypoint tried when the straight walk collides, nearest
+# first: a shelf-sized obstacle (0.6-0.9 m wide) is passed with room for the walk's sway
+DETOUR_OFFSETS = (0.8, -0.8, 1.1, -1.1, 1.4, -1.4)
+
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
            "predicate_false")  # fmt: skip
@@ -138,14 +142,16 @@ class TrialRunner:
         pos, rot = object_pose(env.model, env.data, lead.object)
         if gen.locomotion_interleaving:
             goal = world_stance(lead, pos, rot)
+            route = [goal]
             if gen.collision_check and self.checker is not None:
-                blocked = self._path_blocked(goal)
+                route, blocked = self._plan_route(goal)
                 if blocked:
                     result.reason, result.detail = "collision_planned", blocked
                     return False
-            walk = c.walk_to(*goal, timeout_s=gen.walk_timeout_s)
-            if not walk.ok:
-                return self._fail(walk, result, names)
+            for waypoint in route:
+                walk = c.walk_to(*waypoint, timeout_s=gen.walk_timeout_s)
+                if not walk.ok:
+                    return self._fail(walk, result, names)
             pos, rot = object_pose(env.model, env.data, lead.object)
         frames = max(len(p) for plan in plans for p in plan.poses.values())
         step = max(1, round(self.state_hz / env.scene.sim_cfg.dataset_hz))
@@ -199,12 +205,36 @@ class TrialRunner:
                 out.append(obj.name)
         return out
 
-    def _path_blocked(self, goal) -> str:
+    def _plan_route(self, goal) -> tuple[list[tuple[float, float, float]], str]:
+        """Waypoints to ``goal``: the straight walk if the sphere model finds it free, else a
+        detour through one point beside the path's middle (the nearest free one), else the
+        straight walk's collision as the reason."""
+        blocked = self._path_blocked(goal)
+        if not blocked:
+            return [goal], ""
+        a = self.env.scene.robot.base_qpos_adr
+        here = self.env.data.qpos[a : a + 2].copy()
+        delta = np.asarray(goal[:2]) - here
+        length = float(np.linalg.norm(delta))
+        if length < 1e-6:
+            return [goal], blocked
+        side = np.array([-delta[1], delta[0]]) / length
+        mid = here + 0.5 * delta
+        for offset in DETOUR_OFFSETS:
+            x, y = mid + offset * side
+            via = (float(x), float(y), float(math.atan2(goal[1] - y, goal[0] - x)))
+            if not self._path_blocked(via) and not self._path_blocked(goal, start_xy=(x, y)):
+                return [via, goal], ""
+        return [goal], blocked
+
+    def _path_blocked(self, goal, start_xy=None) -> str:
         """Sphere-model check of the straight walk to ``goal`` (the current body pose slid
-        along the base path): a reason when it collides."""
+        along the base path, from ``start_xy`` if given): a reason when it collides."""
         env, r = self.env, self.env.scene.robot
         a = r.base_qpos_adr
         start = env.data.qpos.copy()
+        if start_xy is not None:
+            start[a : a + 2] = start_xy
         end = start.copy()
         end[a : a + 2] = goal[:2]
         end[a + 3 : a + 7] = yaw_quat(goal[2])

@@ -21,11 +21,14 @@ from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
 from pipeline.sim.spatial import yaw_quat
 from pipeline.skills.dag import SkillDAG
+from pipeline.skills.timeline import hand_geoms, subtree_geoms
 from pipeline.task.success import SuccessEvaluator
 
 # Lateral offsets (m) of the one detour waypoint tried when the straight walk collides, nearest
 # first: a shelf-sized obstacle (0.6-0.9 m wide) is passed with room for the walk's sway
 DETOUR_OFFSETS = (0.8, -0.8, 1.1, -1.1, 1.4, -1.4)
+
+HOLD_DIST = 0.03  # m: a grasping hand this close to an object holds it (path checks carry it)
 
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
@@ -144,7 +147,7 @@ class TrialRunner:
             goal = world_stance(lead, pos, rot)
             route = [goal]
             if gen.collision_check and self.checker is not None:
-                route, blocked = self._plan_route(goal)
+                route, blocked = self._plan_route(goal, lead.object)
                 if blocked:
                     result.reason, result.detail = "collision_planned", blocked
                     return False
@@ -191,25 +194,28 @@ class TrialRunner:
         return False
 
     def _held_objects(self) -> list[str]:
-        """Task objects a palm holds now (grasp signal on and the hand touching it)."""
+        """Task objects a palm holds now: its grasp signal is on and the hand is within
+        HOLD_DIST of the object (adhesion holds through a thin gap, contacts come and go)."""
         env, c = self.env, self.controller
-        if not np.any(c.action.grasp > 0.0):
-            return []
-        touching = {(ct.body1, ct.body2) for ct in env.contacts()}
-        touching |= {(b, a) for a, b in touching}
-        robot = {env.model.body(b).name for b in env.scene.robot.body_ids}
+        m, d = env.model, env.data
         out = []
         for obj in env.scene.task.objects:
-            bodies = {env.model.body(b).name for b in env.scene.entities[obj.name].subtree_body_ids}
-            if any((r, b) in touching for r in robot for b in bodies):
-                out.append(obj.name)
+            geoms = subtree_geoms(m, env.scene.entities[obj.name].body_id)
+            for side, g in zip(("left", "right"), c.action.grasp, strict=True):
+                if g <= 0.0:
+                    continue
+                near = min((mujoco.mj_geomDistance(m, d, h, o, HOLD_DIST, None)
+                            for h in hand_geoms(m, f"{side}_palm") for o in geoms), default=HOLD_DIST)  # fmt: skip
+                if near < HOLD_DIST:
+                    out.append(obj.name)
+                    break
         return out
 
-    def _plan_route(self, goal) -> tuple[list[tuple[float, float, float]], str]:
+    def _plan_route(self, goal, target: str) -> tuple[list[tuple[float, float, float]], str]:
         """Waypoints to ``goal``: the straight walk if the sphere model finds it free, else a
         detour through one point beside the path's middle (the nearest free one), else the
         straight walk's collision as the reason."""
-        blocked = self._path_blocked(goal)
+        blocked = self._path_blocked(goal, target=target)
         if not blocked:
             return [goal], ""
         a = self.env.scene.robot.base_qpos_adr
@@ -223,13 +229,15 @@ class TrialRunner:
         for offset in DETOUR_OFFSETS:
             x, y = mid + offset * side
             via = (float(x), float(y), float(math.atan2(goal[1] - y, goal[0] - x)))
-            if not self._path_blocked(via) and not self._path_blocked(goal, start_xy=(x, y)):
+            if not self._path_blocked(via, target=target) and not self._path_blocked(goal, (x, y), target):
                 return [via, goal], ""
         return [goal], blocked
 
-    def _path_blocked(self, goal, start_xy=None) -> str:
+    def _path_blocked(self, goal, start_xy=None, target: str | None = None) -> str:
         """Sphere-model check of the straight walk to ``goal`` (the current body pose slid
-        along the base path, from ``start_xy`` if given): a reason when it collides."""
+        along the base path, from ``start_xy`` if given): a reason when it collides. While
+        carrying, the held objects go along and the hands may touch the place ``target`` (the
+        links meant to be in contact, as HumanoidMimicGen shrinks them)."""
         env, r = self.env, self.env.scene.robot
         a = r.base_qpos_adr
         start = env.data.qpos.copy()
@@ -242,6 +250,11 @@ class TrialRunner:
         held = self._held_objects()
         for obj in held:  # carried along: the straight-slide check would leave it behind
             self.checker.allowed[:, self.checker._targets(obj)] = True
+        if held and target is not None:
+            m = env.model
+            for side in ("left", "right"):
+                for body in {int(m.geom_bodyid[g]) for g in hand_geoms(m, f"{side}_palm")}:
+                    self.checker.allow_contact(m.body(body).name, target)
         path = self.checker.check_path(np.stack([start, end]))
         if held:
             self.checker.reset_contacts()

@@ -107,7 +107,7 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     source_demo.run(cfg, paths)
     annotate_skills.run(cfg, paths)
     prep_s = time.perf_counter() - w0
-    bare = bare_controller(cfg, paths)
+    before = bare_controller(cfg, paths)
     out = root / task / "bench_trials"
     prepare_trials_dir(out, "benchmark")
     make = functools.partial(generate_demos.build_runner, cfg, str(paths.annotate_skills.skills),
@@ -115,6 +115,10 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     cpu0, w0 = time.process_time(), time.perf_counter()
     results = run_trials(make, out, cfg.generate_demos)
     cpu_min, wall = (time.process_time() - cpu0) / 60.0, time.perf_counter() - w0
+    # Timed before and after the trials: on a shared machine the load drifts during a run.
+    after = bare_controller(cfg, paths)
+    bare = {"before": before, "after": after, "rtf": 0.5 * (before["rtf"] + after["rtf"]),
+            "raw_rtf": 0.5 * (before["raw_rtf"] + after["raw_rtf"])}  # fmt: skip
     rs = [results[i] for i in sorted(results)]
     accepted = sum(r.accepted for r in rs)
     sim_s = sum(r.sim_s for r in rs)

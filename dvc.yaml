@@ -163,3 +163,44 @@ stages:
           x: trial
           y: sim_s
           title: Simulated seconds per generation trial
+  train_dit:
+    # One DiT on the selected task's episodes (train_dit.source_stage) plus
+    # train_dit.extra_sources; DVC tracks the selected task's episodes only (docs/hoi.md).
+    cmd: python -m stages.train_dit --params params.yaml
+    deps:
+      - stages/train_dit.py
+      - stages/runner.py
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/hoi
+      - pipeline/metrics
+      - pipeline/artifacts
+      - assets/g1
+      - artifacts/${task.name}/${train_dit.source_stage}/episodes
+    params:
+      - artifacts_root
+      - seed
+      - task.name
+      - robot
+      - sim
+      - train_dit
+    outs:
+      # A run with more steps resumes from the checkpoint when the rest matches (fingerprint).
+      - artifacts/${train_dit.group}/train_dit/checkpoint.pt:
+          persist: true
+      - artifacts/${train_dit.group}/train_dit/eval
+    metrics:
+      - artifacts/${train_dit.group}/train_dit/metrics.json:
+          cache: false
+    plots:
+      - artifacts/${train_dit.group}/train_dit/dvclive/plots/metrics/train/loss.tsv:
+          cache: false
+          persist: true
+          x: step
+          y: loss
+          title: train_dit training loss (x0 L1, normalized)

@@ -666,20 +666,17 @@ generate_demos:
     image_width: 128
     use_videos: true
 train_dit:
-  group: multitask
-  sources:
-  - task: box_lift
-    stage: scene_check
-  - task: push_button
-    stage: scene_check
+  group: box_lift
+  source_stage: generate_demos
+  extra_sources: []
   data:
     hand_contact_m: 0.05
     foot_contact_m: 0.02
     holdout_every: 3
   keyactions:
     enabled: true
-    threshold: 0.02
-    max_gap_s: 0.5
+    threshold: 0.2
+    max_gap_s: 1.0
     contact_mode: hold
     weights:
       hands: 2.0
@@ -690,9 +687,10 @@ train_dit:
       rotations: 0.3
       contacts: 0.5
   window:
-    keys: 16
-    overlap: 2
+    keys: 64
+    overlap: 8
     waypoint_every: 4
+    train_stride: 2
   text:
     encoder: minilm
     dim: 384
@@ -720,6 +718,7 @@ train_dit:
     lr: 0.0005
     weight_decay: 0.0
     grad_clip: 1.0
+    ema_decay: 0.999
     log_every: 50
     checkpoint_every: 500
     resume: true

@@ -1,11 +1,12 @@
 """Key-action DiT vs the dense ablation (same code, key-action extraction off, same model
-size), measured in the same run on the project's MuJoCo-simulated scene_check episodes:
-key-action compression and reconstruction error, generation wall time per second of motion
-(interpolation to the control rate included) and MPJPE of both models.
-Writes benchmarks/results/dit.json.
+size), measured in the same run on the project's episodes (generate_demos by default: the
+HumanoidMimicGen demos simulated in MuJoCo): key-action compression and reconstruction error
+on every episode, generation wall time per second of motion (interpolation to the control
+rate included) and held-out MPJPE of both models. Writes benchmarks/results/dit.json.
 
-    python -m stages.scene_check task=box_lift          # the episodes it reads
-    python benchmarks/dit.py [--profile smoke] [--steps 300]
+    python -m stages.generate_demos task=box_lift       # the episodes it reads
+    python benchmarks/dit.py [--profile default] [--steps 1000] [--stage generate_demos]
+                             [--tasks box_lift push_button]   # default: every task with episodes
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
 from benchmarks.report import write_result  # noqa: E402
+from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.hoi.bps import basis_points, bps_encode  # noqa: E402
@@ -39,6 +41,7 @@ from pipeline.hoi.kinematics import Kinematics  # noqa: E402
 from pipeline.hoi.text import make_text_encoder  # noqa: E402
 from pipeline.hoi.training import train  # noqa: E402
 from pipeline.metrics.motion import mpjpe_mm, time_aligned  # noqa: E402
+from pipeline.paths import TASKS_DIR  # noqa: E402
 
 
 def _model(tc, corpus, keyactions, steps: int, seed: int):
@@ -77,18 +80,33 @@ def _generate(gen, tc, corpus, keyactions, seed: int) -> dict:
     return {"wall_s_per_motion_s": wall / motion_s, "mpjpe_mm": float(np.mean(errors)), "motion_s": motion_s}
 
 
+def available_tasks(root: Path, stage: str) -> list[str]:
+    """The tasks whose ``stage`` has written episodes under ``root``."""
+    out = []
+    for task in sorted(p.stem for p in TASKS_DIR.glob("*.yaml")):
+        folder = getattr(ArtifactPaths(root, task), stage).episodes
+        if folder.is_dir() and any(folder.glob("*.mcap")):
+            out.append(task)
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--profile", default="smoke", help="model sizes and sampler steps from this profile")
-    parser.add_argument("--steps", type=int, default=300, help="training steps of each model")
-    parser.add_argument("--tasks", nargs="+", default=None, help="scene_check tasks (default: config sources)")
+    parser.add_argument("--profile", default="default", help="model sizes and sampler steps from this profile")
+    parser.add_argument("--steps", type=int, default=1000, help="training steps of each model")
+    parser.add_argument("--stage", default="generate_demos", help="the stage whose episodes are read")
+    parser.add_argument("--tasks", nargs="+", default=None, help="tasks (default: every task with episodes)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "dit.json"))
     args = parser.parse_args()
     torch.set_num_threads(1)
     cfg = validate(compose([f"profile={args.profile}"]), "conf/")
     tc = cfg.train_dit
-    sources = [EpisodeSource(t, "scene_check") for t in args.tasks] if args.tasks else tc.sources
-    corpus = load_corpus(ROOT / cfg.artifacts_root, sources, tc.data, cfg.robot, cfg.sim)
+    root = ROOT / cfg.artifacts_root
+    tasks = args.tasks or available_tasks(root, args.stage)
+    if not tasks:
+        print(f"no {args.stage} episodes under {root}; run `python -m stages.{args.stage}` first", file=sys.stderr)
+        return 1
+    corpus = load_corpus(root, [EpisodeSource(t, args.stage) for t in tasks], tc.data, cfg.robot, cfg.sim)
     # Key-action compression and reconstruction on every episode (threshold-only extraction).
     ratios, recon, frames = [], [], 0
     for td in corpus.values():
@@ -106,11 +124,11 @@ def main() -> int:
     dense = _generate(dense_gen, tc, corpus, dense_cfg, cfg.seed)
     result = {
         "data": (
-            "MuJoCo-simulated scene_check episodes (the G1 holding its home pose under joint PD for "
-            f"{cfg.scene_check.duration_s} s per episode; objects at rest) of tasks {sorted(corpus)}, "
-            f"{frames} frames at {cfg.sim.state_hz} Hz; no generated demos exist yet, so the motion is "
-            "nearly static and the numbers measure the machinery, not HOI quality"
+            f"{args.stage} episodes of tasks {sorted(corpus)} (MuJoCo-simulated; "
+            f"{frames} frames at {cfg.sim.state_hz} Hz, {sum(len(td.train) for td in corpus.values())} "
+            f"trained on, {sum(len(td.held_out) for td in corpus.values())} held out for MPJPE)"
         ),
+        "episodes": {n: {"train": len(td.train), "held_out": len(td.held_out)} for n, td in corpus.items()},
         "profile": args.profile,
         "compression_ratio": float(np.mean(ratios)),
         "recon_mpjpe_mm": float(np.mean(recon)),

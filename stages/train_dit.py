@@ -1,8 +1,11 @@
-"""train_dit: train the SimGenHOI key-action DiT on the configured episodes of all tasks,
-evaluate it per task on held-out episodes against two baselines, and write generated motions
-as kinematic MCAP episodes.
+"""train_dit: train the SimGenHOI key-action DiT on the selected task's episodes
+(``train_dit.source_stage``, generate_demos by default) plus ``train_dit.extra_sources`` (other
+tasks: one model across tasks), evaluate it per task on held-out episodes against two
+baselines, and write generated motions as kinematic MCAP episodes.
 
-    python -m stages.train_dit profile=smoke      # needs the sources' episodes (scene_check)
+    python -m stages.train_dit task=box_lift        # after generate_demos task=box_lift
+    python -m stages.train_dit train_dit.group=multitask \
+        'train_dit.extra_sources=[{task: push_button, stage: generate_demos}]'
 
 Outputs (artifacts/<train_dit.group>/train_dit/): checkpoint.pt, dvclive/ (loss curve),
 metrics.json (summary), eval/<task>/metrics.json, eval/<task>/samples/*.mcap.
@@ -12,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import hashlib
 import time
 
 import numpy as np
@@ -34,6 +38,7 @@ from pipeline.hoi.evaluate import (
 from pipeline.hoi.generator import HoiGenerator, query_from_keys
 from pipeline.hoi.keyactions import extract_key_actions, report
 from pipeline.hoi.kinematics import Kinematics, write_kinematic_episode
+from pipeline.hoi.sources import train_sources
 from pipeline.hoi.text import make_text_encoder
 from pipeline.hoi.training import fingerprint, train
 from stages.runner import run_stage
@@ -47,7 +52,8 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     torch.manual_seed(cfg.seed)
     tc = cfg.train_dit
     out = ArtifactPaths(paths.root, tc.group).train_dit
-    corpus = load_corpus(paths.root, tc.sources, tc.data, cfg.robot, cfg.sim)
+    sources = train_sources(cfg.task.name, tc.source_stage, tc.extra_sources)
+    corpus = load_corpus(paths.root, sources, tc.data, cfg.robot, cfg.sim)
     samples, reports = [], {}
     for name, td in corpus.items():
         keys = [key_sequence(s, tc.keyactions, tc.window.keys) for s in td.train]
@@ -64,14 +70,18 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     data_fp = [(s.task, float(np.round(s.x.sum(), 6))) for s in samples]
     # What a checkpoint depends on; more steps (or another cadence) resume the same run.
     trained = dataclasses.asdict(tc) | {"eval": None, "sampling": None}
-    kept = ("batch_size", "lr", "weight_decay", "grad_clip")
+    kept = ("batch_size", "lr", "weight_decay", "grad_clip", "ema_decay")
     trained["train"] = {k: v for k, v in trained["train"].items() if k in kept}
     fp = fingerprint(trained, data_fp, cfg.seed)
     result = train(gen, samples, tc.train, out.checkpoint, out.live, cfg.seed, fp)
     final = result.losses[-1][1] if result.losses else None
     print(f"train_dit: {result.steps} steps on {len(samples)} windows (resumed at {result.resumed_from}), loss {final}")
     train_info = {"steps": result.steps, "resumed_from": result.resumed_from, "windows": len(samples)}
-    summary = {"train": {**train_info, "final_loss": final, "wall_s": result.wall_s}, "tasks": {}}
+    summary = {
+        "train": {**train_info, "final_loss": final, "wall_s": result.wall_s},
+        "data": _data_summary(sources, corpus, data_fp),
+        "tasks": {},
+    }
     for name, td in corpus.items():
         task_metrics = _evaluate_task(gen, td, tc, out, name)
         task_metrics["keyactions"] = _mean(reports[name])
@@ -79,6 +89,16 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         summary["tasks"][name] = {k: task_metrics[k] for k in ("model", "nearest_neighbour", "mean_trajectory")}
         summary["tasks"][name]["compression_ratio"] = task_metrics["keyactions"].get("compression_ratio")
     write_json_atomic(out.metrics, summary)
+
+
+def _data_summary(sources, corpus, data_fp) -> dict:
+    """What the model was trained on: sources, episode counts and a digest of the training
+    windows (extra sources are no DVC dependencies: a change of their data shows here)."""
+    return {
+        "sources": [f"{s.task}/{s.stage}" for s in sources],
+        "episodes": {n: {"train": len(td.train), "held_out": len(td.held_out)} for n, td in corpus.items()},
+        "digest": hashlib.sha256(repr(data_fp).encode()).hexdigest()[:16],
+    }
 
 
 def _evaluate_task(gen: HoiGenerator, td, tc, out, name: str) -> dict:
@@ -99,8 +119,10 @@ def _evaluate_task(gen: HoiGenerator, td, tc, out, name: str) -> dict:
             slots = sorted(query.waypoints)
             wp_t, wp_xy = gt_keys.t[slots], np.array([query.waypoints[g] for g in slots]).reshape(-1, 2)
             rows["model"].append(evaluate_motion(dense, gt, wp_t, wp_xy, setup))
-            for base, fn in (("nearest_neighbour", nearest_neighbour), ("mean_trajectory", mean_trajectory)):
-                rows[base].append(evaluate_motion(fn(td.train, gt), gt, wp_t, wp_xy, setup))
+            baselines = {"nearest_neighbour": nearest_neighbour(td.train, gt, wp_t),
+                         "mean_trajectory": mean_trajectory(td.train, gt)}  # fmt: skip
+            for base, motion in baselines.items():
+                rows[base].append(evaluate_motion(motion, gt, wp_t, wp_xy, setup))
             rows["ground_truth"].append(physical_metrics(gt, setup))
             if j < tc.eval.write_samples:
                 sample_meta = copy.deepcopy(meta)

@@ -58,6 +58,7 @@ def test_repro_then_noop(repo):
         "source_demo",
         "annotate_skills",
         "generate_demos",
+        "train_dit",
     }
     stats = json.loads((repo / "artifacts/box_lift/generate_demos/stats.json").read_text())
     assert stats["accepted"] == stats["requested"] == 2
@@ -68,6 +69,10 @@ def test_repro_then_noop(repo):
     ds = open_lerobot_dataset(repo / "artifacts/box_lift/render_dataset/lerobot")
     assert ds.meta.total_episodes == 1 and "observation.images.ego" in ds.features
     assert ds[0]["action"].shape[0] == 23
+    # The DiT on the task's generated demos: one trained on, one held out.
+    summary = json.loads((repo / "artifacts/box_lift/train_dit/metrics.json").read_text())
+    assert summary["data"]["episodes"] == {"box_lift": {"train": 1, "held_out": 1}}
+    assert {"model", "nearest_neighbour", "mean_trajectory"} <= set(summary["tasks"]["box_lift"])
     second = run_in(repo, DVC, "repro", check=True)
     assert ran(second) == set()
     assert "up to date" in second.stdout
@@ -87,7 +92,8 @@ def test_conf_change_reruns_only_the_stages_that_read_it(repo):
 
 def test_exp_run_set_param_task(repo):
     proc = run_in(repo, DVC, "exp", "run", "-S", "task=push_button", "-S", "profile=smoke", check=True)
-    assert {"scene_check", "render_dataset"} <= ran(proc)
+    assert {"scene_check", "render_dataset", "train_dit"} <= ran(proc)
+    assert (repo / "artifacts/push_button/train_dit/checkpoint.pt").is_file()
     metrics = json.loads((repo / "artifacts/push_button/scene_check/metrics.json").read_text())
     assert metrics["task"] == "push_button" and metrics["stood_rate"] == 1.0
     params = (repo / "params.yaml").read_text()
@@ -108,6 +114,8 @@ def test_exp_run_set_param_profile(repo):
         "scene_check.duration_s=0.5",
         "-S",
         "generate_demos.num_demos=1",
+        "-S",
+        "train_dit.train.steps=20",
         check=True,
     )
     assert "scene_check" in ran(proc)

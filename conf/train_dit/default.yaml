@@ -1,26 +1,29 @@
-# SimGenHOI key-action DiT (pipeline/hoi; docs/hoi.md). One model across the tasks whose
-# episodes `sources` lists, evaluated per task. Outputs: artifacts/<group>/train_dit/.
-group: multitask
-# Episode sources resolved through pipeline/artifacts/paths.py: artifacts/<task>/<stage>/episodes.
-# Today only scene_check writes episodes (the robot standing still); generate_demos and
-# mutual_finetune plug in here as more {task, stage} entries.
-sources:
-  - {task: box_lift, stage: scene_check}
-  - {task: push_button, stage: scene_check}
+# SimGenHOI key-action DiT (pipeline/hoi; docs/hoi.md): trained on the selected task's episodes
+# plus any extra sources, evaluated per task on held-out episodes.
+# Outputs: artifacts/<group>/train_dit/ (group: the task's name; e.g. multitask for several).
+group: ${task.name}
+# The selected task's episodes, artifacts/${task.name}/<source_stage>/episodes (paths via
+# pipeline/artifacts/paths.py); dvc.yaml tracks exactly this directory.
+source_stage: generate_demos
+# One model across tasks: more {task, stage} sources, e.g. [{task: push_button, stage:
+# generate_demos}]. Not DVC dependencies (DVC cannot template a list into deps): the list is a
+# param (changing it re-runs), metrics.json records their episode counts and data digest.
+extra_sources: []
 data:
   hand_contact_m: 0.05   # palm within 5 cm of the object surface
   foot_contact_m: 0.02   # lowest sole point below 2 cm
   holdout_every: 3       # episodes 2, 5, 8, ... of each task are held out
 keyactions:
   enabled: true          # false: every frame is a key (the dense ablation)
-  threshold: 0.02        # weighted error (m-equivalent) every segment must stay under
-  max_gap_s: 0.5
+  threshold: 0.2         # weighted error (m-equivalent) every segment must stay under
+  max_gap_s: 1.0
   contact_mode: hold
   weights: {hands: 2.0, feet: 2.0, root: 1.0, object: 1.0, joints: 0.5, rotations: 0.3, contacts: 0.5}
 window:
-  keys: 16
-  overlap: 2
+  keys: 64
+  overlap: 8
   waypoint_every: 4
+  train_stride: 2        # training windows also start every n keys (0: generation's plan only)
 text:
   encoder: minilm
   dim: 384
@@ -48,6 +51,7 @@ train:
   lr: 0.0005
   weight_decay: 0.0
   grad_clip: 1.0
+  ema_decay: 0.999       # samples use the weights' moving average (0: off)
   log_every: 50
   checkpoint_every: 500
   resume: true

@@ -536,8 +536,8 @@ def _decode_image(path: Path, topic: str, msg: CompressedImage) -> np.ndarray:
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
 
 
-def read_episode(path: str | os.PathLike[str]) -> ep.Episode:
-    """Reads a whole episode into memory.
+def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episode:
+    """Reads a whole episode into memory (camera frames only with ``images``).
 
     Channels this format does not define (no ``hoiforge.kind``) are skipped.
 
@@ -551,7 +551,7 @@ def read_episode(path: str | os.PathLike[str]) -> ep.Episode:
     tf_parent = "world"
     tf_pos: list[list[list[float]]] = []
     tf_quat: list[list[list[float]]] = []
-    images: dict[str, tuple[list[int], list[np.ndarray]]] = {}
+    frames_of: dict[str, tuple[list[int], list[np.ndarray]]] = {}
     events: list[ep.Event] = []
     mjcf = ""
     with _open_mcap(p) as reader:
@@ -584,12 +584,12 @@ def read_episode(path: str | os.PathLike[str]) -> ep.Episode:
                 tf_quat.append(
                     [[f.rotation.w, f.rotation.x, f.rotation.y, f.rotation.z] for f in msg.transforms]
                 )
-            elif kind == "image":
+            elif kind == "image" and images:
                 msg = CompressedImage.FromString(message.data)
                 cam = topic.removeprefix("/camera/")
-                images.setdefault(cam, ([], []))
-                images[cam][0].append(_stamp_ns(msg.timestamp))
-                images[cam][1].append(_decode_image(p, topic, msg))
+                frames_of.setdefault(cam, ([], []))
+                frames_of[cam][0].append(_stamp_ns(msg.timestamp))
+                frames_of[cam][1].append(_decode_image(p, topic, msg))
         # Protobuf messages carry integer ns only. Where a JSON stream sample has the same ns
         # (poses and frames are usually logged with the state), reuse its exact float time so
         # topics can be joined on t; otherwise ns / 1e9 (error < 1 ns).
@@ -617,7 +617,7 @@ def read_episode(path: str | os.PathLike[str]) -> ep.Episode:
                 ),
                 images={
                     cam: ep.ImageStream(seconds(t), np.stack(frames), cam)
-                    for cam, (t, frames) in images.items()
+                    for cam, (t, frames) in frames_of.items()
                 },
                 events=events,
             )

@@ -47,7 +47,8 @@ class RenderDatasetPaths:
 
 @dataclass(frozen=True)
 class TrainDitPaths:
-    """The cross-task DiT lives under ``artifacts/<train_dit.group>/train_dit``."""
+    """The DiT lives under ``artifacts/<train_dit.group>/train_dit`` (group: the task's name, or
+    a name of the task set when ``train_dit.extra_sources`` adds other tasks)."""
 
     root: Path
 
@@ -63,11 +64,16 @@ class TrainDitPaths:
     def metrics(self) -> Path:
         return self.root / "metrics.json"
 
+    @property
+    def evaluation(self) -> Path:
+        """Per-task evaluation: ``<task>/metrics.json`` and ``<task>/samples/``."""
+        return self.root / "eval"
+
     def task_metrics(self, task: str) -> Path:
-        return self.root / "eval" / task / "metrics.json"
+        return self.evaluation / task / "metrics.json"
 
     def samples(self, task: str) -> Path:
-        return self.root / "eval" / task / "samples"
+        return self.evaluation / task / "samples"
 
     def sample(self, task: str, index: int) -> Path:
         return self.samples(task) / f"episode_{index:06d}.mcap"

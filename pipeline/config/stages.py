@@ -45,8 +45,12 @@ class RenderDatasetConfig:
 class TrainDitConfig:
     """``train_dit``: the SimGenHOI key-action DiT, trained across the configured tasks."""
 
-    group: str = MISSING  # artifacts/<group>/train_dit holds the one cross-task model
-    sources: list[EpisodeSource] = MISSING
+    group: str = MISSING  # artifacts/<group>/train_dit holds the model (default: the task's name)
+    # The selected task's episodes, artifacts/<task>/<source_stage>/episodes: the DVC dependency.
+    source_stage: str = MISSING
+    # More {task, stage} episode sources (other tasks: one model across tasks). Read and
+    # fingerprinted by the stage, but not DVC dependencies (DVC cannot template a list of deps).
+    extra_sources: list[EpisodeSource] = MISSING
     data: HoiDataConfig = MISSING
     keyactions: KeyActionConfig = MISSING
     window: WindowConfig = MISSING

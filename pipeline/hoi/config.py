@@ -15,7 +15,7 @@ class EpisodeSource:
     """MCAP episodes one stage wrote for one task (``artifacts/<task>/<stage>/episodes``)."""
 
     task: str = MISSING
-    stage: str = MISSING  # scene_check today; generate_demos, mutual_finetune later
+    stage: str = MISSING  # a stage that writes episodes: generate_demos, scene_check
 
 
 @dataclass
@@ -54,6 +54,9 @@ class TrainConfig:
     lr: float = MISSING
     weight_decay: float = MISSING
     grad_clip: float = MISSING
+    # Exponential moving average of the weights (what samples and the checkpoint's generator
+    # use; 0: the trained weights themselves), with the usual warm-up min(d, (1+s)/(10+s)).
+    ema_decay: float = MISSING
     log_every: int = MISSING
     checkpoint_every: int = MISSING
     resume: bool = MISSING

@@ -3,17 +3,23 @@ training and held-out episodes, with each task's scene, object shape and prompts
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pipeline.artifacts.episode import EpisodeMeta
+from omegaconf import OmegaConf
+
+from pipeline.artifacts.episode import Episode, EpisodeMeta
+from pipeline.artifacts.errors import ArtifactError, display_path
 from pipeline.artifacts.mcap_episode import read_episode
 from pipeline.hoi.config import EpisodeSource, HoiDataConfig
 from pipeline.hoi.episode_io import ContactThresholds, HoiBodies, hoi_sequence_from_episode, task_of_episode
 from pipeline.hoi.geometry import ObjectShape, object_body_of, object_shape
 from pipeline.hoi.representation import HoiSequence
 from pipeline.hoi.sources import episode_files
+from pipeline.paths import TASKS_DIR
 from pipeline.sim.scene import Scene, build_scene
+from pipeline.task.schema import TaskConfig
 
 
 @dataclass
@@ -39,10 +45,9 @@ def load_corpus(root: Path, sources: list[EpisodeSource], data: HoiDataConfig, r
     for name, paths in files.items():
         held = held_out_indices(len(paths), data.holdout_every)
         for i, path in enumerate(paths):
-            episode = read_episode(path)
+            episode = read_episode(path, images=False)  # poses only
             if name not in tasks:
-                task_cfg = task_of_episode(episode)
-                scene = build_scene(robot, task_cfg, sim)
+                task_cfg, scene = _task_scene(episode, path, robot, sim)
                 body = object_body_of(task_cfg)
                 tasks[name] = TaskData(name, scene, HoiBodies.from_scene(scene, body),
                                        object_shape(task_cfg, body), list(task_cfg.prompts))  # fmt: skip
@@ -56,6 +61,26 @@ def load_corpus(root: Path, sources: list[EpisodeSource], data: HoiDataConfig, r
                 if len(paths) == 1:
                     td.held_out, td.held_out_meta, td.held_out_is_train = [seq], [episode.meta], True
     return tasks
+
+
+def _task_scene(episode: Episode, path: Path, robot, sim) -> tuple[TaskConfig, Scene]:
+    """The task an episode was recorded with and its scene: from the episode's stored config,
+    else (generate_demos episodes store none) the task's definition in ``tasks/``. Poses come
+    from the episode either way; the scene gives forward kinematics and the object's shape, so
+    a model hash other than the episode's is reported (a visual option changes it too)."""
+    if episode.meta.config.get("task") is not None:
+        task_cfg = task_of_episode(episode)
+        return task_cfg, build_scene(robot, task_cfg, sim)
+    definition = TASKS_DIR / f"{episode.meta.task}.yaml"
+    if not definition.is_file():
+        raise ArtifactError(path, f"stores no task config and there is no {definition.name} in tasks/")
+    task_cfg = OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(TaskConfig), OmegaConf.load(definition)))
+    scene = build_scene(robot, task_cfg, sim)
+    if episode.meta.model_hash and episode.meta.model_hash != scene.model_hash:
+        print(f"warning: {display_path(path)}: recorded with a scene other than tasks/{definition.name} builds "
+              "now (model_hash differs); re-run its stage if the task's bodies or geometry changed",
+              file=sys.stderr)  # fmt: skip
+    return task_cfg, scene
 
 
 def held_out_indices(n: int, every: int) -> set[int]:

@@ -11,7 +11,7 @@ import torch
 from pipeline.hoi.keyactions import KeyActionConfig, extract_key_actions
 from pipeline.hoi.masks import condition_mask
 from pipeline.hoi.representation import HoiSequence
-from pipeline.hoi.windows import WindowConfig, pad_keys, window_plan, window_tokens
+from pipeline.hoi.windows import WindowConfig, pad_keys, training_windows, window_tokens
 
 
 @dataclass
@@ -39,9 +39,9 @@ def key_sequence(seq: HoiSequence, key_cfg: KeyActionConfig, min_keys: int) -> H
 
 
 def samples_of(keys: HoiSequence, task: str, win: WindowConfig) -> list[Sample]:
-    """One sample per window of a key sequence."""
+    """One sample per training window of a key sequence (:func:`training_windows`)."""
     out = []
-    for w in window_plan(len(keys), win):
+    for w in training_windows(len(keys), win):
         x, _ = window_tokens(keys, w, win.keys)
         out.append(Sample(x.astype(np.float32), condition_mask(w, win.keys, keys.layout, win.waypoint_every), task))
     return out

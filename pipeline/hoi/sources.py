@@ -9,6 +9,16 @@ from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.hoi.config import EpisodeSource
 
 
+def train_sources(task: str, source_stage: str, extra: list[EpisodeSource]) -> list[EpisodeSource]:
+    """The episode sources of ``train_dit``: the selected task's ``source_stage`` episodes first
+    (what ``dvc.yaml`` tracks), then ``extra`` in order, each {task, stage} once."""
+    out: list[EpisodeSource] = []
+    for src in [EpisodeSource(task, source_stage), *extra]:
+        if (src.task, src.stage) not in {(s.task, s.stage) for s in out}:
+            out.append(EpisodeSource(src.task, src.stage))
+    return out
+
+
 def episode_files(root: Path, source: EpisodeSource) -> list[Path]:
     """The sorted episode files of ``source`` under the artifacts ``root``."""
     paths = ArtifactPaths(Path(root), source.task)

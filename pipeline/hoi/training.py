@@ -1,9 +1,11 @@
-"""Training loop of the key-action DiT: L1 x0 loss, AdamW, DVCLive curves, atomic
-checkpoints every ``checkpoint_every`` steps, and resume from the last checkpoint when the
-run's fingerprint (config + data) matches."""
+"""Training loop of the key-action DiT: L1 x0 loss, AdamW, an exponential moving average of
+the weights (the model that samples), DVCLive curves, atomic checkpoints every
+``checkpoint_every`` steps, and resume from the last checkpoint when the run's fingerprint
+(config + data) matches."""
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import time
@@ -34,11 +36,25 @@ def fingerprint(*parts) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-def save_checkpoint(path: Path, gen: HoiGenerator, opt, step: int, fp: str, rng: np.random.Generator) -> None:
+def save_checkpoint(
+    path: Path, gen: HoiGenerator, opt, step: int, fp: str, rng: np.random.Generator, ema: torch.nn.Module | None = None
+) -> None:
+    """``generator`` holds the weights that sample (the EMA ones when ``ema``); ``trained`` the
+    optimizer's own, which a resumed run continues from."""
     state = {"generator": gen.state(), "optimizer": opt.state_dict(), "step": step, "fingerprint": fp,
              "torch_rng": torch.get_rng_state(), "numpy_rng": rng.bit_generator.state}  # fmt: skip
+    if ema is not None:
+        state["trained"] = state["generator"]["model"]
+        state["generator"]["model"] = ema.state_dict()
     with atomic_path(path) as tmp:
         torch.save(state, tmp)
+
+
+@torch.no_grad()
+def _ema_update(ema: torch.nn.Module, model: torch.nn.Module, decay: float, step: int) -> None:
+    d = min(decay, (1.0 + step) / (10.0 + step))
+    for e, p in zip(ema.parameters(), model.parameters(), strict=True):
+        e.lerp_(p, 1.0 - d)
 
 
 def load_checkpoint(path: Path) -> dict:
@@ -59,10 +75,13 @@ def train(
     rng = np.random.default_rng(seed)
     opt = torch.optim.AdamW(gen.model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     start = 0
+    ema = copy.deepcopy(gen.model) if cfg.ema_decay > 0 else None
     if cfg.resume and checkpoint.exists():
         state = load_checkpoint(checkpoint)
         if state.get("fingerprint") == fp:
-            gen.model.load_state_dict(state["generator"]["model"])
+            gen.model.load_state_dict(state.get("trained", state["generator"]["model"]))
+            if ema is not None:
+                ema.load_state_dict(state["generator"]["model"])
             opt.load_state_dict(state["optimizer"])
             start = int(state["step"])
             torch.set_rng_state(state["torch_rng"])
@@ -80,6 +99,8 @@ def train(
         if cfg.grad_clip > 0:
             torch.nn.utils.clip_grad_norm_(gen.model.parameters(), cfg.grad_clip)
         opt.step()
+        if ema is not None:
+            _ema_update(ema, gen.model, cfg.ema_decay, step)
         if step % cfg.log_every == 0 or step == cfg.steps:
             result.losses.append((step, loss.item()))
             if live is not None:
@@ -87,13 +108,15 @@ def train(
                 live.log_metric("train/loss", loss.item())
                 live.next_step()
         if step % cfg.checkpoint_every == 0 or step == cfg.steps:
-            save_checkpoint(checkpoint, gen, opt, step, fp, rng)
+            save_checkpoint(checkpoint, gen, opt, step, fp, rng, ema)
         result.steps = step
     if start >= cfg.steps and not checkpoint.exists():
-        save_checkpoint(checkpoint, gen, opt, start, fp, rng)
+        save_checkpoint(checkpoint, gen, opt, start, fp, rng, ema)
     if live is not None:
         live.end()
     result.wall_s = time.perf_counter() - t0
+    if ema is not None:  # the generator samples with the averaged weights
+        gen.model.load_state_dict(ema.state_dict())
     gen.model.eval()
     return result
 

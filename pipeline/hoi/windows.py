@@ -1,13 +1,16 @@
 """Key-action tokens and the overlapping windows the denoiser sees.
 
-A token is one key action: ``[dt, features...]`` where ``dt`` is the time since the previous
-key (0 for a window's first token) and the features are those of
+A token is one key action: ``[tau, features...]`` where ``tau`` is the time since the
+window's first key (0 for that token) and the features are those of
 :class:`~pipeline.hoi.representation.HoiSequence` in the window's canonical frame (the pelvis
-of its first key). A sequence of ``n`` keys is cut into windows of ``K`` tokens that start
-every ``K - overlap`` keys; the last window is shifted back to end on the last key, so
-windows never need padding when ``n >= K`` (and :func:`pad_keys` repeats the last key with
-``dt = 0`` otherwise). Window ``w`` shares its first ``prefix`` tokens with the windows before
-it: that prefix is what the masked motion passes on in autoregressive generation.
+of its first key). Times relative to the window start, not to the previous key, keep timing
+errors from accumulating along a window (per-key ``dt`` under the L1 loss sums skewed
+medians: generated motions came out ~10 % short). A sequence of ``n`` keys is cut into
+windows of ``K`` tokens that start every ``K - overlap`` keys; the last window is shifted back
+to end on the last key, so windows never need padding when ``n >= K`` (and :func:`pad_keys`
+repeats the last key, a zero-length segment, otherwise). Window ``w`` shares its first
+``prefix`` tokens with the windows before it: that prefix is what the masked motion passes on
+in autoregressive generation.
 """
 
 from __future__ import annotations
@@ -26,6 +29,9 @@ class WindowConfig:
     keys: int = MISSING  # tokens per window
     overlap: int = MISSING  # tokens shared with the previous window (>= 1)
     waypoint_every: int = MISSING  # object xy waypoint on every n-th key (global key index)
+    # Training only: besides the generation plan's windows, windows starting every
+    # ``train_stride`` keys (prefix ``overlap``; 0: the plan's windows only).
+    train_stride: int = 0
 
 
 @dataclass
@@ -50,6 +56,25 @@ def window_plan(n_keys: int, cfg: WindowConfig) -> list[Window]:
     return out
 
 
+def training_windows(n_keys: int, cfg: WindowConfig) -> list[Window]:
+    """The windows training cuts from a sequence of ``n_keys`` keys: those of
+    :func:`window_plan` (what generation meets), plus, with ``cfg.train_stride``, a window at
+    every ``train_stride``-th start with an ``overlap``-token prefix (the first: the initial
+    state; the one ending on the last key carries the target)."""
+    plan = window_plan(n_keys, cfg)
+    if cfg.train_stride < 1 or n_keys <= cfg.keys:
+        return plan
+    seen = {(w.start, w.prefix, w.is_last) for w in plan}
+    last = n_keys - cfg.keys
+    out = list(plan)
+    for s in [*range(0, last + 1, cfg.train_stride), last]:
+        w = Window(s, 1 if s == 0 else cfg.overlap, s == last)
+        if (w.start, w.prefix, w.is_last) not in seen:
+            seen.add((w.start, w.prefix, w.is_last))
+            out.append(w)
+    return out
+
+
 def pad_keys(keys: HoiSequence, k: int) -> HoiSequence:
     """Repeat the last key (zero-length segments) until there are at least ``k`` keys."""
     if len(keys) >= k:
@@ -59,9 +84,9 @@ def pad_keys(keys: HoiSequence, k: int) -> HoiSequence:
 
 
 def tokens(keys: HoiSequence) -> np.ndarray:
-    """[n, 1 + D] tokens of a key sequence in its current frame (first dt = 0)."""
-    dt = np.diff(keys.t, prepend=keys.t[:1])
-    return np.concatenate([dt[:, None], keys.features()], axis=1)
+    """[n, 1 + D] tokens of a key sequence in its current frame (time since its first key)."""
+    tau = keys.t - keys.t[0]
+    return np.concatenate([tau[:, None], keys.features()], axis=1)
 
 
 def window_tokens(keys: HoiSequence, w: Window, k: int) -> tuple[np.ndarray, PlanarFrame]:
@@ -74,8 +99,8 @@ def window_tokens(keys: HoiSequence, w: Window, k: int) -> tuple[np.ndarray, Pla
 
 
 def from_tokens(x: np.ndarray, frame: PlanarFrame, t0: float, like: HoiSequence) -> HoiSequence:
-    """Global key sequence from window tokens (negative ``dt`` clipped to 0)."""
-    t = t0 + np.cumsum(np.maximum(x[:, 0], 0.0))
+    """Global key sequence from window tokens starting at ``t0`` (times made non-decreasing)."""
+    t = t0 + np.maximum.accumulate(np.maximum(x[:, 0], 0.0))
     t[0] = t0
     seq = HoiSequence.from_features(t, x[:, 1:], like.joint_names, like.keypoint_names)
     return to_global(seq, frame)

@@ -1,4 +1,5 @@
-"""train_dit end to end on smoke scene_check episodes of two tasks (in a scratch artifacts root)."""
+"""train_dit end to end on smoke scene_check episodes of two tasks (the selected task's plus an
+extra source: one model across tasks), in a scratch artifacts root."""
 
 import json
 import os
@@ -21,12 +22,18 @@ def test_train_dit_smoke_end_to_end(tmp_path):
     root = tmp_path / "artifacts"
     _run("stages.scene_check", "task=box_lift", root=root)
     _run("stages.scene_check", "task=push_button", root=root)
-    _run("stages.train_dit", root=root)
+    multitask = (
+        "train_dit.source_stage=scene_check",
+        "train_dit.group=multitask",
+        "train_dit.extra_sources=[{task: push_button, stage: scene_check}]",
+    )
+    _run("stages.train_dit", *multitask, root=root)
     out = ArtifactPaths(root, "multitask").train_dit
     assert out.checkpoint.is_file()
     assert (out.live / "plots" / "metrics" / "train" / "loss.tsv").is_file()
     summary = json.loads(out.metrics.read_text())
     assert summary["train"]["steps"] == 40 and set(summary["tasks"]) == {"box_lift", "push_button"}
+    assert summary["data"]["sources"] == ["box_lift/scene_check", "push_button/scene_check"]
     for task in ("box_lift", "push_button"):
         metrics = json.loads(out.task_metrics(task).read_text())
         assert {"model", "nearest_neighbour", "mean_trajectory", "ground_truth"} <= set(metrics)
@@ -34,5 +41,5 @@ def test_train_dit_smoke_end_to_end(tmp_path):
         episode = read_episode(out.sample(task, 0))
         assert episode.meta.kinematic and "/hoi/contacts" in episode.streams
     # A second run with more steps resumes from the checkpoint.
-    _run("stages.train_dit", "train_dit.train.steps=50", root=root)
+    _run("stages.train_dit", *multitask, "train_dit.train.steps=50", root=root)
     assert json.loads(out.metrics.read_text())["train"]["resumed_from"] == 40

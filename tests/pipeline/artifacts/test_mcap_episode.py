@@ -236,6 +236,14 @@ def test_meta_only(written):
     assert read_episode_meta(path) == ep.meta
 
 
+def test_without_images(written):
+    ep, path = written
+    got = read_episode(path, images=False)
+    assert ep.images and got.images == {}
+    assert np.array_equal(got.streams["/state/qpos"].data, ep.streams["/state/qpos"].data)
+    assert got.meta == ep.meta
+
+
 def test_jpeg_and_lz4(tmp_path):
     ep = make_episode(1)
     path = write_episode(tmp_path / "e.mcap", ep, image_format="jpeg", jpeg_quality=95, compression="lz4")

@@ -80,6 +80,27 @@ def test_dvc_yaml_paths_follow_the_artifact_contract():
     assert cfg.artifacts_root == "artifacts"
 
 
+def test_dvc_yaml_train_dit_follows_the_artifact_contract():
+    stage = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]["train_dit"]
+    out = ArtifactPaths.from_config("artifacts", "${train_dit.group}").train_dit
+    src = ArtifactPaths.from_config("artifacts", "${task.name}")
+
+    def rel(p: Path) -> str:
+        return str(p.relative_to(PROJECT_ROOT))
+
+    # The selected task's episodes of train_dit.source_stage (an episodes folder of any stage).
+    episodes = rel(src.generate_demos.episodes).replace("generate_demos", "${train_dit.source_stage}")
+    assert episodes in stage["deps"]
+    outs = [next(iter(o)) if isinstance(o, dict) else o for o in stage["outs"]]
+    assert outs == [rel(out.checkpoint), rel(out.evaluation)]
+    assert list(stage["metrics"][0]) == [rel(out.metrics)]
+    assert list(stage["plots"][0]) == [rel(out.live / "plots" / "metrics" / "train" / "loss.tsv")]
+    # Both defaults resolve to the selected task, as the smoke DVC test relies on.
+    cfg = load_config("task=push_button")
+    assert cfg.train_dit.group == "push_button" and cfg.train_dit.source_stage == "generate_demos"
+    assert cfg.train_dit.extra_sources == []
+
+
 def test_stage_params_are_top_level_keys_of_the_config():
     dvc = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]
     keys = set(yaml.safe_load((PROJECT_ROOT / "params.yaml").read_text()))

@@ -1,6 +1,7 @@
 from pathlib import Path
 
 import numpy as np
+import pytest
 import torch
 from hoi_synth import piecewise_linear, tiny_generator
 
@@ -15,8 +16,9 @@ from pipeline.hoi.windows import Window
 torch.set_num_threads(1)
 
 
-def _cfg(steps: int) -> TrainConfig:
-    return TrainConfig(steps, 8, 2e-3, 0.0, 1.0, 10, 20, True)
+def _cfg(steps: int, ema_decay: float = 0.0) -> TrainConfig:
+    return TrainConfig(steps=steps, batch_size=8, lr=2e-3, weight_decay=0.0, grad_clip=1.0, ema_decay=ema_decay,
+                       log_every=10, checkpoint_every=20, resume=True)  # fmt: skip
 
 
 def test_loss_falls_on_tiny_overfit_set(tmp_path: Path):
@@ -33,16 +35,26 @@ def test_loss_falls_on_tiny_overfit_set(tmp_path: Path):
     assert result.steps == 150 and load_checkpoint(tmp_path / "ck.pt")["step"] == 150
 
 
-def test_resume_continues_exactly(tmp_path: Path):
+@pytest.mark.parametrize("ema_decay", [0.0, 0.9])
+def test_resume_continues_exactly(tmp_path: Path, ema_decay: float):
     seqs = [piecewise_linear([12, 30], seed=3)]
     gen_a, samples, _ = tiny_generator(seqs)
-    full = train(gen_a, samples, _cfg(40), tmp_path / "a.pt", None, 0, "fp")
+    full = train(gen_a, samples, _cfg(40, ema_decay), tmp_path / "a.pt", None, 0, "fp")
     gen_b, _, _ = tiny_generator(seqs)
-    train(gen_b, samples, _cfg(20), tmp_path / "b.pt", None, 0, "fp")
+    train(gen_b, samples, _cfg(20, ema_decay), tmp_path / "b.pt", None, 0, "fp")
     gen_c, _, _ = tiny_generator(seqs, seed=99)  # different init: must be replaced by the checkpoint
-    resumed = train(gen_c, samples, _cfg(40), tmp_path / "b.pt", None, 0, "fp")
+    resumed = train(gen_c, samples, _cfg(40, ema_decay), tmp_path / "b.pt", None, 0, "fp")
     assert resumed.resumed_from == 20
     assert resumed.losses[-1][1] == full.losses[-1][1]
+    # The generators sample with the same weights (the EMA ones when enabled), as stored.
+    for a, c in zip(gen_a.model.state_dict().values(), gen_c.model.state_dict().values(), strict=True):
+        assert torch.equal(a, c)
+    stored = load_checkpoint(tmp_path / "b.pt")
+    assert ("trained" in stored) == (ema_decay > 0)
+    for k, v in gen_c.model.state_dict().items():
+        assert torch.equal(stored["generator"]["model"][k], v)
+    if ema_decay > 0:
+        assert any(not torch.equal(stored["trained"][k], v) for k, v in gen_c.model.state_dict().items())
 
 
 def test_masks_respected_in_samples_ddpm_and_ddim():

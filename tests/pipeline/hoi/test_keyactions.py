@@ -32,3 +32,20 @@ def test_disabled_and_min_keys():
     seq = piecewise_linear([30])
     assert len(extract_key_actions(seq, key_config(enabled=False))) == len(seq)
     assert len(extract_key_actions(seq, key_config(1e9), min_keys=7)) == 7
+
+
+def test_training_windows_add_strided_windows_to_the_plan():
+    from pipeline.hoi.windows import WindowConfig, training_windows, window_plan
+
+    plan_only = WindowConfig(8, 2, 3)
+    assert training_windows(30, plan_only) == window_plan(30, plan_only)
+    cfg = WindowConfig(8, 2, 3, train_stride=4)
+    windows = training_windows(30, cfg)
+    assert windows[: len(window_plan(30, cfg))] == window_plan(30, cfg)
+    starts = {w.start for w in windows}
+    assert {0, 4, 8, 12, 16, 20, 22} <= starts and max(starts) == 30 - 8
+    for w in windows:
+        assert w.is_last == (w.start == 22) and (w.prefix == 1) == (w.start == 0)
+        assert w.start == 0 or w.prefix >= cfg.overlap
+    assert len({(w.start, w.prefix, w.is_last) for w in windows}) == len(windows)
+    assert training_windows(8, cfg) == window_plan(8, cfg)  # one window: nothing to add

@@ -687,8 +687,8 @@ train_dit:
       rotations: 0.3
       contacts: 0.5
   window:
-    keys: 64
-    overlap: 8
+    keys: 96
+    overlap: 16
     waypoint_every: 4
     train_stride: 2
   text:

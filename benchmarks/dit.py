@@ -44,11 +44,12 @@ from pipeline.metrics.motion import mpjpe_mm, time_aligned  # noqa: E402
 from pipeline.paths import TASKS_DIR  # noqa: E402
 
 
-def _model(tc, corpus, keyactions, steps: int, seed: int):
+def _model(tc, corpus, keyactions, steps: int, seed: int, window=None):
+    window = window or tc.window
     samples = []
     for name, td in corpus.items():
         for s in td.train:
-            samples += samples_of(key_sequence(s, keyactions, tc.window.keys), name, tc.window)
+            samples += samples_of(key_sequence(s, keyactions, window.keys), name, window)
     enc = make_text_encoder(tc.text.encoder, tc.text.dim)
     basis = basis_points(tc.bps.points, tc.bps.radius, tc.bps.seed)
     ctx = {
@@ -57,7 +58,7 @@ def _model(tc, corpus, keyactions, steps: int, seed: int):
     like = next(iter(corpus.values())).train[0]
     shape = DitShape(samples[0].x.shape[1], tc.window.keys, tc.text.dim, tc.bps.points)
     names = {"joint_names": like.joint_names, "keypoint_names": like.keypoint_names}
-    gen = HoiGenerator(tc.model, tc.diffusion, tc.window, shape, Normalizer.fit(samples), ctx, basis, names)
+    gen = HoiGenerator(tc.model, tc.diffusion, window, shape, Normalizer.fit(samples), ctx, basis, names)
     cfg = dataclasses.replace(tc.train, steps=steps, resume=False)
     with tempfile.TemporaryDirectory() as tmp:
         result = train(gen, samples, cfg, Path(tmp) / "ck.pt", None, seed, "bench")
@@ -93,7 +94,7 @@ def available_tasks(root: Path, stage: str) -> list[str]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="default", help="model sizes and sampler steps from this profile")
-    parser.add_argument("--steps", type=int, default=1000, help="training steps of each model")
+    parser.add_argument("--steps", type=int, default=2000, help="training steps of each model")
     parser.add_argument("--stage", default="generate_demos", help="the stage whose episodes are read")
     parser.add_argument("--tasks", nargs="+", default=None, help="tasks (default: every task with episodes)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "dit.json"))
@@ -119,7 +120,10 @@ def main() -> int:
             frames += len(seq)
     dense_cfg = dataclasses.replace(tc.keyactions, enabled=False)
     key_gen, key_windows, key_train = _model(tc, corpus, tc.keyactions, args.steps, cfg.seed)
-    dense_gen, dense_windows, dense_train = _model(tc, corpus, dense_cfg, args.steps, cfg.seed)
+    # Dense windows come from generation's plan only: strided ones over every frame would be
+    # ~K/2 times the key model's data (and memory) without adding motion it has not seen.
+    dense_window = dataclasses.replace(tc.window, train_stride=0)
+    dense_gen, dense_windows, dense_train = _model(tc, corpus, dense_cfg, args.steps, cfg.seed, dense_window)
     key = _generate(key_gen, tc, corpus, tc.keyactions, cfg.seed)
     dense = _generate(dense_gen, tc, corpus, dense_cfg, cfg.seed)
     result = {
@@ -136,7 +140,8 @@ def main() -> int:
         "key_model": {**key, "train_windows": key_windows, "final_loss": key_train.losses[-1][1]},
         "dense_model": {**dense, "train_windows": dense_windows, "final_loss": dense_train.losses[-1][1]},
         "model": dataclasses.asdict(tc.model),
-        "window_keys": tc.window.keys,
+        "window": dataclasses.asdict(tc.window),
+        "dense_train_stride": dense_window.train_stride,
         "sampler": dataclasses.asdict(tc.sampling),
         "train_steps": args.steps,
         "threshold": tc.keyactions.threshold,

@@ -20,8 +20,8 @@ keyactions:
   contact_mode: hold
   weights: {hands: 2.0, feet: 2.0, root: 1.0, object: 1.0, joints: 0.5, rotations: 0.3, contacts: 0.5}
 window:
-  keys: 64
-  overlap: 8
+  keys: 96               # a generated demo (~50-90 keys) fits one window
+  overlap: 16
   waypoint_every: 4
   train_stride: 2        # training windows also start every n keys (0: generation's plan only)
 text:

@@ -634,7 +634,7 @@ source_demo:
   object: null
   seed: null
 annotate_skills:
-  contact_dist: 0.003
+  contact_dist: 0.0005
   contact_dist_kinematic: 0.03
   rest_speed: 0.02
   min_rest: 3

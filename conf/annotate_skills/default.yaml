@@ -1,5 +1,5 @@
 # Automatic skill segmentation of the source demo (pipeline/skills).
-contact_dist: 0.003  # simulated episodes: about where MuJoCo reports contact
+contact_dist: 0.0005  # simulated episodes: MuJoCo reports contact at touch; 0.5 mm absorbs replay noise
 contact_dist_kinematic: 0.03
 rest_speed: 0.02
 min_rest: 3

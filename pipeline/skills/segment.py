@@ -89,6 +89,23 @@ def _first_move(moving: np.ndarray, min_len: int) -> int | None:
     return None
 
 
+def _motion_start(speed: np.ndarray, i: int, lo: int, floor: float, blocked: np.ndarray | None = None) -> int:
+    """Back from frame ``i`` (where a move was detected) to its first frame: through frames
+    faster than ``floor``, then on while the speed keeps falling (a smooth start crosses any
+    threshold a few frames late); the move starts just after that local minimum, the last
+    frame of rest (standing sway ends the descent there)."""
+
+    def can_step(j: int) -> bool:
+        return j > lo and (blocked is None or not blocked[j - 1])
+
+    while can_step(i) and speed[i - 1] > floor:
+        i -= 1
+    j = i
+    while can_step(j) and speed[j - 1] < speed[j]:
+        j -= 1
+    return j + 1 if j < i else i
+
+
 def apply_overrides(segments: list[Segment], overrides: dict, where: str) -> None:
     """Pin (``{frame: N}``) or shift (``{shift: K}``) any boundary; records what was manual."""
     by_name = {s.name: s for s in segments}
@@ -150,10 +167,7 @@ def segment_skills(tl: Timeline, skills: list[SkillSpec], dag: SkillDAG, p: Segm
                 continue
             # Back to where the motion began: the speed crosses the threshold a few frames
             # after a smooth start.
-            i = start + first
-            while i > start and speed[i - 1] > 0.25 * p.rest_speed and not walking[i - 1]:
-                i -= 1
-            approaches.append(i)
+            approaches.append(_motion_start(speed, start + first, start, 0.25 * p.rest_speed, walking))
         # A multi-hand skill starts when its first hand sets off.
         approach = min(min(approaches), onset)
         out.append(Segment(name, list(skill.end_effectors), skill.object, approach, onset, release, release))
@@ -221,9 +235,8 @@ def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams, w
         start = held.release + 1
     else:  # carried (or pushed) by walking: the pick ends when the walk starts, the place after it
         base = np.linalg.norm(np.diff(tl.pelvis_pos[:, :2], axis=0, prepend=tl.pelvis_pos[:1, :2]), axis=1) / dt
-        first = walk[0]  # back to where the pelvis set off (the weight shift before the first step)
-        while first > held.contact_onset + 1 and base[first - 1] > 0.25 * p.walk_speed:
-            first -= 1
+        # back to where the pelvis set off (the weight shift before the first step)
+        first = _motion_start(base, walk[0], held.contact_onset + 1, 0.25 * p.walk_speed)
         held.release = held.end = max(held.contact_onset, first - 1)
         start = min(walk[1] + 1, release)
         # The place starts when a hand sets off after the walk (it may first stand and settle).
@@ -240,10 +253,7 @@ def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams, w
             speed = _hand_speed(tl, e, dt)
             first = _first_move((speed >= p.rest_speed)[start : stop + 1] & toward[start : stop + 1], p.min_rest)
             if first is not None:
-                i = start + first
-                while i > start and speed[i - 1] > 0.25 * p.rest_speed:
-                    i -= 1
-                moves.append(i)
+                moves.append(_motion_start(speed, start + first, start, 0.25 * p.rest_speed))
         if moves:
             start = min(moves)
     if onset is None:

@@ -515,6 +515,8 @@ control:
       - 0.78
       pelvis_height_rate: 0.15
       walk_pelvis_height_min: 0.66
+      pelvis_height_ki: 3.0
+      pelvis_height_bias_max: 0.05
     push_recovery:
       enabled: true
       gain: 1.0
@@ -549,8 +551,15 @@ control:
     orientation_weight: 0.3
     trunk_weight: 0.0001
     com_margin: 0.02
-    pelvis_level_weight: 0.001
-    com_centre_weight: 0.0001
+    pelvis_height_range:
+    - 0.5
+    - 0.78
+    self_collision:
+      depth: 0.005
+      arm_links: .*_(shoulder_yaw|elbow|wrist_pitch|wrist_yaw)_link
+      body_links: (pelvis|torso_link|.*_(hip_roll|hip_yaw|knee)_link)
+      margin: 0.01
+      trigger: 0.05
     regularization: 0.0001
     joint_sets:
     - name: arm

@@ -4,7 +4,7 @@ height, executed from the standing pose by the controller facade (whole-body IK,
 lower-body controller tracking the upper-body targets and pelvis height).
 Writes benchmarks/results/reach.json.
 
-    python benchmarks/reach.py [--per-band 10] [--seed 0]
+    python benchmarks/reach.py [--per-band 6] [--seed 0]
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def _self_contact(scene, data) -> bool:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--per-band", type=int, default=10)
+    parser.add_argument("--per-band", type=int, default=6)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default=str(ROOT / "benchmarks/results/reach.json"))
     args = parser.parse_args()

@@ -5,8 +5,19 @@ orientation_tolerance_deg: 8.0
 orientation_weight: 0.3
 trunk_weight: 1.0e-4
 com_margin: 0.02
-pelvis_level_weight: 1.0e-3
-com_centre_weight: 1.0e-4
+# Whole-body solutions keep the pelvis inside the range the lower-body controller clips its
+# height command to (the same value, not a copy). They also hold the pelvis level and the CoM
+# over the feet's midpoint (hard), as that controller does while standing.
+pelvis_height_range: ${control.locomotion.stand.pelvis_height_range}
+# A solution with robot links interpenetrating (MuJoCo's contacts) deeper than `depth` is
+# solved again with placo's self-collision avoidance on the arm pairs, and rejected if it
+# still collides (the next joint set is tried): an arm through the torso jams in physics.
+self_collision:
+  depth: 0.005
+  arm_links: '.*_(shoulder_yaw|elbow|wrist_pitch|wrist_yaw)_link'
+  body_links: '(pelvis|torso_link|.*_(hip_roll|hip_yaw|knee)_link)'
+  margin: 0.01
+  trigger: 0.05
 regularization: 1.0e-4
 # HumanoidMimicGen's escalating free-joint sets; the first that reaches every target wins.
 joint_sets:

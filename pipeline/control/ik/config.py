@@ -23,6 +23,17 @@ class DisplacementWeight:
 
 
 @dataclass
+class SelfCollisionConfig:
+    """Self-collision handling: MuJoCo's contacts decide, placo's avoidance constraint fixes."""
+
+    depth: float = MISSING  # m: a solution whose links interpenetrate deeper is not accepted
+    arm_links: str = MISSING  # regular expression: links whose placo pairs are avoided ...
+    body_links: str = MISSING  # ... against these links and the other arm's
+    margin: float = MISSING  # m, placo's minimum distance between a pair
+    trigger: float = MISSING  # m, distance below which a pair enters the QP
+
+
+@dataclass
 class IKConfig:
     """Whole-body IK (placo KinematicsSolver) settings."""
 
@@ -32,8 +43,10 @@ class IKConfig:
     orientation_weight: float = MISSING  # relative to position (1.0)
     trunk_weight: float = MISSING  # soft trunk-upright task
     com_margin: float = MISSING  # m inside the support polygon
-    pelvis_level_weight: float = MISSING  # soft: keep the pelvis level (as the walker does)
-    com_centre_weight: float = MISSING  # soft: CoM over the feet's midpoint
+    # m, [low, high]: the lower-body controller's stand.pelvis_height_range (interpolated in
+    # the YAML, one value): whole-body solutions keep the pelvis height inside it.
+    pelvis_height_range: list[float] = MISSING
+    self_collision: SelfCollisionConfig = MISSING
     regularization: float = MISSING
     joint_sets: list[JointSet] = MISSING
     # Weighted joint displacement from the starting configuration (posture tasks).

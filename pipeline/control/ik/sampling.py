@@ -8,6 +8,8 @@ import numpy as np
 
 from pipeline.control.action import UPPER_BODY_JOINTS
 
+COM_CENTRE_WEIGHT = 1e-4
+
 
 def random_feasible_pose(
     ik, qpos: np.ndarray, rng: np.random.Generator, pelvis_range, spread: float, iterations: int = 150
@@ -44,11 +46,12 @@ def random_feasible_pose(
     height.mask.set_axises("z")
     height.configure("pelvis_height", "soft", 10.0)
     solver.add_orientation_task("pelvis", np.eye(3)).configure("pelvis_upright", "soft", 1.0)
-    # The same centring the IK and the walker use, so the poses are reachable in their terms.
+    # A weak pull of the CoM toward the feet's midpoint (where the walker holds it); the IK
+    # holds it there exactly, so these poses' palms are reached with other joint angles.
     mid = np.mean([robot.get_T_world_frame(f)[:3, 3] for f in ("left_foot", "right_foot")], axis=0)
     com = solver.add_com_task(mid)
     com.mask.set_axises("xy")
-    com.configure("com_centre", "soft", ik.cfg.com_centre_weight)
+    com.configure("com_centre", "soft", COM_CENTRE_WEIGHT)
     solver.add_regularization_task(1e-4)
     for _ in range(iterations):
         solver.solve(True)

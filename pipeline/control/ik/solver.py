@@ -9,16 +9,22 @@ configuration small. The first joint set that reaches every target wins and is r
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
 from pipeline.control.ik.config import IKConfig, JointSet
 from pipeline.control.ik.conversion import StateMap
+from pipeline.control.placo_model import CACHE as PAIRS_CACHE
 from pipeline.control.placo_model import load_placo_robot
+from pipeline.paths import resolve
 
 FEET = ("left_foot", "right_foot")
 
@@ -59,6 +65,47 @@ class WholeBodyIK:
         self.names = self.map.names
         size = sole_size if sole_size is not None else robot_cfg.feet.sole_size
         self.half_sole = np.asarray(size[:2], float) / 2.0
+        self.pelvis_range = tuple(float(v) for v in cfg.pelvis_height_range)
+        self._model = scene.model
+        self._data = mujoco.MjData(scene.model)
+        self._robot_bodies = {int(b) for b in scene.robot.body_ids}
+        self._load_collision_pairs()
+
+    def _load_collision_pairs(self) -> None:
+        """Restrict placo's self-collision pairs to arm links against the body and the other
+        arm (the postures the IK can get wrong; leg-leg pairs overlap in the home pose)."""
+        sc = self.cfg.self_collision
+        links = {self._model.body(int(b)).name for b in self._robot_bodies}
+        arms = sorted(n for n in links if re.fullmatch(sc.arm_links, n))
+        body = sorted(n for n in links if re.fullmatch(sc.body_links, n))
+        pairs = [[a, b] for a in arms for b in body]
+        pairs += [[a, b] for a in arms for b in arms if a < b and a.split("_")[0] != b.split("_")[0]]
+        text = json.dumps(pairs)
+        path = resolve(PAIRS_CACHE) / f"ik-pairs-{hashlib.sha256(text.encode()).hexdigest()[:16]}.json"
+        if not path.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+            tmp.write_text(text)
+            os.replace(tmp, path)
+        self.robot.load_collision_pairs(str(path))
+
+    def self_collision(self, qpos: np.ndarray) -> str | None:
+        """Why ``qpos`` is not a posture the robot can take: two of its links interpenetrate
+        deeper than ``self_collision_depth`` (MuJoCo's own contact model), or None.
+
+        The IK has no collision model of its own: an arm-only solution may put the upper arm
+        through the torso, which in physics jams the arm and throws the robot over.
+        """
+        m, d = self._model, self._data
+        d.qpos[:] = qpos
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if b1 in self._robot_bodies and b2 in self._robot_bodies and c.dist < -self.cfg.self_collision.depth:
+                return f"self-collision: {m.body(b1).name} in {m.body(b2).name} by {-c.dist:.3f} m"
+        return None
 
     def _free(self, joint_set: JointSet) -> set[str]:
         return {n for n in self.names if any(re.fullmatch(p, n) for p in joint_set.joints)}
@@ -72,7 +119,15 @@ class WholeBodyIK:
                 pts.append((T[:3, :3] @ np.array([sx * hx, sy * hy, 0.0]) + T[:3, 3])[:2])
         return _convex_hull(pts)[::-1]  # placo wants the polygon clockwise
 
-    def _attempt(self, qpos: np.ndarray, targets: list[PalmTarget], joint_set: JointSet, iterations: int | None = None):
+    def _attempt(
+        self,
+        qpos: np.ndarray,
+        targets: list[PalmTarget],
+        joint_set: JointSet,
+        iterations: int | None = None,
+        pelvis_height: float | None = None,
+        avoid_self: bool = False,
+    ):
         placo, cfg, robot = self._placo, self.cfg, self.robot
         self.map.to_placo(qpos)
         solver = placo.KinematicsSolver(robot)
@@ -86,20 +141,33 @@ class WholeBodyIK:
         if joint_set.floating_base:
             for foot in FEET:
                 solver.add_frame_task(foot, robot.get_T_world_frame(foot)).configure(foot, "hard", 1.0, 1.0)
-            polygon = self._support_polygon()
-            solver.add_com_polygon_constraint(polygon, cfg.com_margin).configure("com", "hard")
-            # The lower-body controller that executes the result keeps the pelvis level and
-            # the CoM over the feet's midpoint; solutions that agree with it track well.
-            level = solver.add_orientation_task("pelvis", _yaw_only(robot.get_T_world_frame("pelvis")))
-            level.configure("pelvis_level", "soft", cfg.pelvis_level_weight)
-            mid = np.mean([robot.get_T_world_frame(f)[:3, 3] for f in FEET], axis=0)
-            com = solver.add_com_task(mid)
+            # What the lower-body controller executing the result holds while standing: the
+            # pelvis level at the feet's heading and the CoM over the feet's midpoint (hard:
+            # a solution that differs is not the posture the robot ends up in).
+            feet = [robot.get_T_world_frame(f) for f in FEET]
+            level = solver.add_orientation_task("pelvis", _mean_yaw(feet))
+            level.configure("pelvis_level", "hard")
+            com = solver.add_com_task(np.mean([T[:3, 3] for T in feet], axis=0))
             com.mask.set_axises("xy")
-            com.configure("com_centre", "soft", cfg.com_centre_weight)
+            com.configure("com_centre", "hard")
+        if avoid_self:
+            avoid = solver.add_avoid_self_collisions_constraint()
+            avoid.self_collisions_margin = cfg.self_collision.margin
+            avoid.self_collisions_trigger = cfg.self_collision.trigger
         if joint_set.floating_base or any(n.startswith("waist") for n in free):
             trunk = solver.add_orientation_task("trunk", np.eye(3))
             trunk.configure("trunk", "soft", cfg.trunk_weight)
         moving = []
+        if joint_set.floating_base and pelvis_height is not None:
+            # Ramped with the palm targets: one hard jump to the bound, together with the
+            # other hard tasks, leaves the joint limits no feasible step.
+            start = robot.get_T_world_frame("pelvis")[:3, 3].copy()
+            height = solver.add_position_task("pelvis", start)
+            height.mask.set_axises("z")
+            height.configure("pelvis_height", "hard")
+            goal = start.copy()
+            goal[2] = pelvis_height
+            moving.append((height, start, goal))
         for t in targets:
             task = solver.add_position_task(t.site, np.asarray(t.pos, float))
             task.configure(f"{t.site}_pos", "soft", 1.0)
@@ -136,6 +204,23 @@ class WholeBodyIK:
         )
         return ok, self.map.from_placo(qpos), pos_err, rot_err
 
+    def _bounded_attempt(self, qpos, targets, joint_set: JointSet, iterations: int | None, avoid_self: bool = False):
+        """``_attempt`` with the pelvis height inside the lower-body controller's range.
+
+        placo's kinematics QP takes no inequality on a floating-base coordinate, so the bound
+        is an active set of one: a solution whose pelvis left the range is solved again with
+        the pelvis held (hard) at the violated bound, where the bounded optimum lies.
+        """
+        out = self._attempt(qpos, targets, joint_set, iterations, avoid_self=avoid_self)
+        if not joint_set.floating_base:
+            return out
+        lo, hi = self.pelvis_range
+        z = float(out[1][self.map.base + 2])
+        if lo <= z <= hi:
+            return out
+        bound = min(max(z, lo), hi)
+        return self._attempt(qpos, targets, joint_set, iterations, pelvis_height=bound, avoid_self=avoid_self)
+
     def solve(
         self,
         qpos: np.ndarray,
@@ -160,13 +245,17 @@ class WholeBodyIK:
         for joint_set in sets:
             tried.append(joint_set.name)
             try:
-                ok, sol, pos_err, rot_err = self._attempt(qpos, targets, joint_set, iterations)
+                ok, sol, pos_err, rot_err = self._bounded_attempt(qpos, targets, joint_set, iterations)
                 reason = ""
+                if ok and self.self_collision(sol):
+                    # Solved again with placo's self-collision avoidance on the arm pairs
+                    # (2-3 ms per iteration, so only when the plain solution collides).
+                    ok, sol, pos_err, rot_err = self._bounded_attempt(qpos, targets, joint_set, iterations, True)
             except RuntimeError as exc:  # placo raises on an infeasible QP
                 ok, sol, pos_err, rot_err = False, qpos.copy(), {}, {}
                 reason = f"{joint_set.name}: {str(exc).splitlines()[0]}"
-            if ok and reject is not None:
-                reason = reject(sol) or ""
+            if ok:
+                reason = self.self_collision(sol) or (reject(sol) if reject is not None else None) or ""
                 ok = not reason
             result = IKResult(ok, sol, joint_set.name, pos_err, rot_err, reason, list(tried))
             if ok:
@@ -184,8 +273,9 @@ class WholeBodyIK:
         return best
 
 
-def _yaw_only(T: np.ndarray) -> np.ndarray:
-    yaw = math.atan2(T[1, 0], T[0, 0])
+def _mean_yaw(frames: list[np.ndarray]) -> np.ndarray:
+    """Yaw-only rotation at the mean heading of ``frames`` (the controller's pelvis target)."""
+    yaw = math.atan2(sum(T[1, 0] for T in frames), sum(T[0, 0] for T in frames))
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 

@@ -66,6 +66,8 @@ class StandConfig:
     pelvis_height_range: list[float] = MISSING  # m, commanded pelvis heights are clipped to it
     pelvis_height_rate: float = MISSING  # m/s, slew rate of the pelvis height target
     walk_pelvis_height_min: float = MISSING  # m, below it walking commands are ignored
+    pelvis_height_ki: float = MISSING  # 1/s, integral gain on the measured height error (standing)
+    pelvis_height_bias_max: float = MISSING  # m, bound on that integral correction
 
 
 @dataclass

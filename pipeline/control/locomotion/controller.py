@@ -90,7 +90,7 @@ class LocomotionController:
         self.falls = FallDetector(scene, cfg.fall)
         self.status = LocomotionStatus()
         self._tau = np.zeros(len(r.joint_names))
-        self._tick, self._t, self._height = 0, 0.0, 0.0
+        self._tick, self._t, self._height, self._height_bias = 0, 0.0, 0.0, 0.0
         self._vel = np.zeros(3)
         self._adapted_phase, self._compensated = None, np.zeros(2)
         self._stand: GaitSample | None = None
@@ -110,6 +110,7 @@ class LocomotionController:
         self._tick, self._t = 0, 0.0
         self._stand_here()
         self._height = float(self.robot.get_T_world_frame("pelvis")[2, 3])
+        self._height_bias = 0.0
         self._tau[:] = 0.0
         self._adapted_phase, self._compensated = None, np.zeros(2)
         self._vel = np.zeros(3)
@@ -173,6 +174,15 @@ class LocomotionController:
         target = float(np.clip(wanted, lo, hi))
         rate = self.cfg.stand.pelvis_height_rate * self.dt * self.every
         self._height += float(np.clip(target - self._height, -rate, rate))
+        # Integral action on the measured height while standing still at the target: the QP
+        # alone leaves the pelvis 1-2.5 cm above it (more in a squat), so the whole-body IK's
+        # postures, which assume the commanded height, would not be reached. Frozen while the
+        # target slews (no wind-up from the tracking lag) and while walking.
+        st = self.cfg.stand
+        if self.status.mode == STANDING and self._height == target:
+            error = target - float(self.robot.get_T_world_frame("pelvis")[2, 3])
+            bias = self._height_bias + st.pelvis_height_ki * error * self.dt * self.every
+            self._height_bias = float(np.clip(bias, -st.pelvis_height_bias_max, st.pelvis_height_bias_max))
 
     def _step_of(self, command) -> tuple[np.ndarray, bool]:
         """Per-step displacement for a velocity command, and whether to walk at all."""
@@ -294,4 +304,4 @@ class LocomotionController:
     def _apply(self, ref: GaitSample) -> None:
         self.wbc.set_feet(ref.feet, ref.feet_vel, ref.support)
         self.wbc.set_com(ref.com, ref.com_vel)
-        self.wbc.set_pelvis(ref.yaw, self._height)
+        self.wbc.set_pelvis(ref.yaw, self._height + self._height_bias)

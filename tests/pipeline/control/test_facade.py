@@ -50,3 +50,19 @@ def test_fall_is_detected_and_reported(controller):
     result = controller.stand(3.0)
     assert result.status == FELL, result
     assert result.reason
+
+
+def test_squat_reaches_the_lowest_height_and_rises(controller):
+    lo = controller.loco.cfg.stand.pelvis_height_range[0]
+    z = controller.scene.robot.base_qpos_adr + 2
+    controller.action.command[3] = lo
+    controller.action.upper_body[2] = 0.52  # waist pitch, as the floor reach uses it
+    result = controller.stand(4.5)
+    assert result.status == DONE, result
+    # The standing controller closes the loop on the measured height (the QP alone sat 2 cm high).
+    assert abs(controller.env.data.qpos[z] - lo) < 0.01
+    controller.action.command[3] = 0.75
+    controller.action.upper_body[2] = 0.0
+    result = controller.stand(3.0)
+    assert result.status == DONE, result
+    assert abs(controller.env.data.qpos[z] - 0.75) < 0.01

@@ -3,6 +3,8 @@ are reported as such, the feet stay put and the CoM stays over them."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -37,9 +39,13 @@ def test_arm_reachable_target_uses_the_arm_only(setup):
     q0 = env.data.qpos.copy()
     rng = np.random.default_rng(0)
     arm = [n for n in scene.robot.joint_names if n.startswith("right_") and ("shoulder" in n or "elbow" in n)]
-    for _ in range(5):
+    tested = 0
+    while tested < 5:
         changes = {n: q0[scene.robot.qpos_adr[scene.robot.joint_names.index(n)]] + rng.uniform(-0.3, 0.3) for n in arm}
         data = _fk_palms(scene, q0, changes)
+        if ik.self_collision(data.qpos):
+            continue  # the wrist inside the hip: not a posture the arm can reach
+        tested += 1
         target = PalmTarget("right_palm", _site(scene.model, data, "right_palm"))
         result = ik.solve(q0, [target])
         assert result.success, result.reason
@@ -86,3 +92,54 @@ def test_reject_hook_turns_a_solution_down(setup):
     palm = _site(scene.model, env.data, "left_palm")
     result = ik.solve(q0, [PalmTarget("left_palm", palm + [0.03, 0, 0.03])], reject=lambda q: "collides")
     assert not result.success and "collides" in result.reason
+
+
+def _pelvis_z(scene, qpos) -> float:
+    return float(qpos[scene.robot.base_qpos_adr + 2])
+
+
+def test_floor_target_keeps_the_pelvis_inside_the_controllers_range(setup):
+    cfg, scene, env, ik = setup
+    lo, hi = cfg.control.locomotion.stand.pelvis_height_range
+    assert tuple(ik.pelvis_range) == (lo, hi)  # the locomotion value, not a copy
+    q0 = env.data.qpos.copy()
+    targets = [
+        PalmTarget("left_palm", np.array([0.3, 0.17, 0.25])),
+        PalmTarget("right_palm", np.array([0.3, -0.17, 0.25])),
+    ]
+    result = ik.solve(q0, targets, joint_sets=["full_body"])
+    # Reached within the bound or reported unreachable: never a squat the controller clips.
+    if result.success:
+        assert lo - 1e-3 <= _pelvis_z(scene, result.qpos) <= hi + 1e-3
+    else:
+        assert result.reason.startswith("unreachable")
+    # With the bound lowered the same targets are reached by squatting below the old bound:
+    # the bound, not the targets, held the pelvis up.
+    low = WholeBodyIK(scene, dataclasses.replace(cfg.control.ik, pelvis_height_range=[0.30, hi]), cfg.robot)
+    lowered = low.solve(q0, targets, joint_sets=["full_body"])
+    assert lowered.success, lowered.reason
+    assert 0.30 - 1e-3 <= _pelvis_z(scene, lowered.qpos) < lo
+
+
+def test_solutions_are_level_and_centred_like_the_standing_controller(setup):
+    _, scene, env, ik = setup
+    q0 = env.data.qpos.copy()
+    palm = _site(scene.model, env.data, "right_palm")
+    result = ik.solve(q0, [PalmTarget("right_palm", palm + [0.15, 0.0, -0.2])], joint_sets=["arm_legs", "full_body"])
+    assert result.success, result.reason
+    data = _fk_palms(scene, result.qpos, {})
+    mujoco.mj_comPos(scene.model, data)
+    R = data.xmat[scene.robot.base_body].reshape(3, 3)
+    assert R[2, 2] > np.cos(np.radians(1.0))  # pelvis level
+    feet = np.mean([_site(scene.model, data, f)[:2] for f in ("left_foot", "right_foot")], axis=0)
+    assert np.linalg.norm(data.subtree_com[scene.robot.base_body][:2] - feet) < 5e-3
+
+
+def test_cross_body_reach_does_not_put_the_arm_through_the_torso(setup):
+    _, _, env, ik = setup
+    q0 = env.data.qpos.copy()
+    # The right palm to the left of the chest: the plain arm-only solution puts the upper arm
+    # 10 cm into the torso (it jammed and threw the robot over in physics).
+    result = ik.solve(q0, [PalmTarget("right_palm", np.array([0.188, 0.218, 1.153]))])
+    assert result.success, result.reason
+    assert ik.self_collision(result.qpos) is None

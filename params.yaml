@@ -511,12 +511,17 @@ control:
       joint_limits: false
     stand:
       pelvis_height_range:
-      - 0.5
+      - 0.4
       - 0.78
       pelvis_height_rate: 0.15
       walk_pelvis_height_min: 0.66
       pelvis_height_ki: 3.0
       pelvis_height_bias_max: 0.05
+      hip_hinge:
+        height: 0.7
+        pitch_per_m: 2.0
+        max_pitch: 0.6
+      upper_body_rate: 1.5
     push_recovery:
       enabled: true
       gain: 1.0
@@ -552,8 +557,12 @@ control:
     trunk_weight: 0.0001
     com_margin: 0.02
     pelvis_height_range:
-    - 0.5
+    - 0.4
     - 0.78
+    hip_hinge:
+      height: 0.7
+      pitch_per_m: 2.0
+      max_pitch: 0.6
     self_collision:
       depth: 0.005
       arm_links: .*_(shoulder_yaw|elbow|wrist_pitch|wrist_yaw)_link

@@ -9,6 +9,8 @@ com_margin: 0.02
 # height command to (the same value, not a copy). They also hold the pelvis level and the CoM
 # over the feet's midpoint (hard), as that controller does while standing.
 pelvis_height_range: ${control.locomotion.stand.pelvis_height_range}
+# ... and pitch the pelvis forward with its height as that controller does (stand.hip_hinge).
+hip_hinge: ${control.locomotion.stand.hip_hinge}
 # A solution with robot links interpenetrating (MuJoCo's contacts) deeper than `depth` is
 # solved again with placo's self-collision avoidance on the arm pairs, and rejected if it
 # still collides (the next joint set is tried): an arm through the torso jams in physics.

@@ -33,11 +33,13 @@ solver:
   torque_limits: true
   joint_limits: false
 stand:
-  pelvis_height_range: [0.50, 0.78]
+  pelvis_height_range: [0.40, 0.78]
   pelvis_height_rate: 0.15
   walk_pelvis_height_min: 0.66
   pelvis_height_ki: 3.0  # the QP alone stands 1-2.5 cm above the commanded height
   pelvis_height_bias_max: 0.05
+  hip_hinge: {height: 0.70, pitch_per_m: 2.0, max_pitch: 0.6}
+  upper_body_rate: 1.5
 push_recovery:
   enabled: true
   gain: 1.0

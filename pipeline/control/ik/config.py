@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 from omegaconf import MISSING
 
+from pipeline.control.locomotion.config import HipHingeConfig
+
 
 @dataclass
 class JointSet:
@@ -46,6 +48,9 @@ class IKConfig:
     # m, [low, high]: the lower-body controller's stand.pelvis_height_range (interpolated in
     # the YAML, one value): whole-body solutions keep the pelvis height inside it.
     pelvis_height_range: list[float] = MISSING
+    # The controller's stand.hip_hinge (interpolated, one value): the forward pelvis pitch it
+    # commands at a given pelvis height, which whole-body solutions hold (hard).
+    hip_hinge: HipHingeConfig = MISSING
     self_collision: SelfCollisionConfig = MISSING
     regularization: float = MISSING
     joint_sets: list[JointSet] = MISSING

@@ -142,10 +142,12 @@ class WholeBodyIK:
             for foot in FEET:
                 solver.add_frame_task(foot, robot.get_T_world_frame(foot)).configure(foot, "hard", 1.0, 1.0)
             # What the lower-body controller executing the result holds while standing: the
-            # pelvis level at the feet's heading and the CoM over the feet's midpoint (hard:
+            # pelvis at the feet's heading, level down to the hip hinge's height and pitched
+            # forward below it, and the CoM over the feet's midpoint (hard:
             # a solution that differs is not the posture the robot ends up in).
             feet = [robot.get_T_world_frame(f) for f in FEET]
-            level = solver.add_orientation_task("pelvis", _mean_yaw(feet))
+            heading = _mean_yaw(feet)
+            level = solver.add_orientation_task("pelvis", heading)
             level.configure("pelvis_level", "hard")
             com = solver.add_com_task(np.mean([T[:3, 3] for T in feet], axis=0))
             com.mask.set_axises("xy")
@@ -191,6 +193,11 @@ class WholeBodyIK:
             s = min(1.0, (k + 1) / ramp)
             for task, start, goal in moving:
                 task.target_world = start + s * (goal - start)
+            if joint_set.floating_base:
+                # the controller pitches the pelvis forward as it goes down (stand.hip_hinge):
+                # the target follows this solution's pelvis height
+                z = float(robot.get_T_world_frame("pelvis")[2, 3])
+                level.R_world_frame = heading @ _pitch(cfg.hip_hinge.pitch(z))
             solver.solve(True)
             robot.update_kinematics()
         pos_err, rot_err = {}, {}
@@ -278,6 +285,12 @@ def _mean_yaw(frames: list[np.ndarray]) -> np.ndarray:
     yaw = math.atan2(sum(T[1, 0] for T in frames), sum(T[0, 0] for T in frames))
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _pitch(angle: float) -> np.ndarray:
+    """Rotation about the pelvis' y axis; positive pitches the trunk forward."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def _convex_hull(points: list[np.ndarray]) -> list[np.ndarray]:

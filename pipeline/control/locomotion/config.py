@@ -62,12 +62,31 @@ class SolverConfig:
 
 
 @dataclass
+class HipHingeConfig:
+    """Forward pelvis pitch of the standing posture, a function of the pelvis height.
+
+    Below ``height`` the pelvis pitches forward by ``pitch_per_m`` rad per metre, up to
+    ``max_pitch``: in a deep squat the ankles reach their dorsiflexion limit, and a level
+    pelvis then leaves the CoM behind the feet. The whole-body IK reads the same value.
+    """
+
+    height: float = MISSING  # m, at and above it the pelvis is level
+    pitch_per_m: float = MISSING  # rad of forward pitch per m of pelvis height below ``height``
+    max_pitch: float = MISSING  # rad
+
+    def pitch(self, pelvis_height: float) -> float:
+        return float(min(self.max_pitch, max(0.0, self.pitch_per_m * (self.height - pelvis_height))))
+
+
+@dataclass
 class StandConfig:
     pelvis_height_range: list[float] = MISSING  # m, commanded pelvis heights are clipped to it
     pelvis_height_rate: float = MISSING  # m/s, slew rate of the pelvis height target
     walk_pelvis_height_min: float = MISSING  # m, below it walking commands are ignored
     pelvis_height_ki: float = MISSING  # 1/s, integral gain on the measured height error (standing)
     pelvis_height_bias_max: float = MISSING  # m, bound on that integral correction
+    hip_hinge: HipHingeConfig = field(default_factory=HipHingeConfig)
+    upper_body_rate: float = MISSING  # rad/s, slew limit of the caller's upper-body joint targets
 
 
 @dataclass

@@ -92,6 +92,7 @@ class LocomotionController:
         self._tau = np.zeros(len(r.joint_names))
         self._tick, self._t, self._height, self._height_bias = 0, 0.0, 0.0, 0.0
         self._vel = np.zeros(3)
+        self._upper = np.zeros(len(UPPER_BODY_JOINTS))
         self._adapted_phase, self._compensated = None, np.zeros(2)
         self._stand: GaitSample | None = None
         self._com, self._com_vel = np.zeros(3), np.zeros(3)
@@ -114,6 +115,7 @@ class LocomotionController:
         self._tau[:] = 0.0
         self._adapted_phase, self._compensated = None, np.zeros(2)
         self._vel = np.zeros(3)
+        self._upper = np.array([self.robot.get_joint(n) for n in UPPER_BODY_JOINTS])
 
     def step(self, env, command: np.ndarray, upper_body_targets: np.ndarray) -> np.ndarray:
         """Torques for ``scene.robot.motor_ids`` for the next control period.
@@ -154,7 +156,7 @@ class LocomotionController:
             self._apply(self.gait.sample(self._t))
         else:
             self._apply(self._stand)
-        self.wbc.set_upper_body(upper_body_targets)
+        self.wbc.set_upper_body(self._slew_upper_body(upper_body_targets))
         tau, ok = self.wbc.solve()
         if ok:
             self._tau = np.clip(self.sync.torques(tau), self.lo, self.hi)
@@ -169,6 +171,14 @@ class LocomotionController:
         return self._tau.copy()
 
     # ---------------------------------------------------------------- internals
+    def _slew_upper_body(self, targets) -> np.ndarray:
+        """The upper-body targets the QP tracks: the caller's, at most ``stand.upper_body_rate``
+        rad/s away from the last ones. A policy's absolute targets may jump; tracked as a step
+        (kp 200), the waist swings the trunk fast enough to throw the CoM off the feet."""
+        rate = self.cfg.stand.upper_body_rate * self.dt * self.every
+        self._upper = self._upper + np.clip(np.asarray(targets, float) - self._upper, -rate, rate)
+        return self._upper
+
     def _track_height(self, wanted: float) -> None:
         lo, hi = self.cfg.stand.pelvis_height_range
         target = float(np.clip(wanted, lo, hi))
@@ -304,4 +314,5 @@ class LocomotionController:
     def _apply(self, ref: GaitSample) -> None:
         self.wbc.set_feet(ref.feet, ref.feet_vel, ref.support)
         self.wbc.set_com(ref.com, ref.com_vel)
-        self.wbc.set_pelvis(ref.yaw, self._height + self._height_bias)
+        pitch = self.cfg.stand.hip_hinge.pitch(self._height)
+        self.wbc.set_pelvis(ref.yaw, self._height + self._height_bias, pitch)

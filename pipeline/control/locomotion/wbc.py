@@ -102,9 +102,12 @@ class WholeBodySolver:
         self.com.target_world = pos
         self.com.dtarget_world = vel
 
-    def set_pelvis(self, yaw: float, height: float) -> None:
+    def set_pelvis(self, yaw: float, height: float, pitch: float = 0.0) -> None:
+        """Pelvis heading, height and forward pitch (positive: the trunk leans forward)."""
         c, s = np.cos(yaw), np.sin(yaw)
-        self.pelvis_R.R_world_frame = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        cp, sp = np.cos(pitch), np.sin(pitch)
+        R_pitch = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+        self.pelvis_R.R_world_frame = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ R_pitch
         self.pelvis_z.target_world = np.array([0.0, 0.0, height])
 
     def set_upper_body(self, targets: np.ndarray) -> None:

@@ -102,26 +102,34 @@ def test_floor_target_keeps_the_pelvis_inside_the_controllers_range(setup):
     cfg, scene, env, ik = setup
     lo, hi = cfg.control.locomotion.stand.pelvis_height_range
     assert tuple(ik.pelvis_range) == (lo, hi)  # the locomotion value, not a copy
+    assert ik.cfg.hip_hinge == cfg.control.locomotion.stand.hip_hinge
     q0 = env.data.qpos.copy()
     targets = [
         PalmTarget("left_palm", np.array([0.3, 0.17, 0.25])),
         PalmTarget("right_palm", np.array([0.3, -0.17, 0.25])),
     ]
+    # Palms 0.25 m above the floor (a floor box's top): reached by squatting inside the range,
+    # with the pelvis pitched forward as the controller's hip hinge pitches it at that height.
     result = ik.solve(q0, targets, joint_sets=["full_body"])
-    # Reached within the bound or reported unreachable: never a squat the controller clips.
-    if result.success:
-        assert lo - 1e-3 <= _pelvis_z(scene, result.qpos) <= hi + 1e-3
+    assert result.success, result.reason
+    z = _pelvis_z(scene, result.qpos)
+    assert lo - 1e-3 <= z <= hi + 1e-3
+    w, x, y, zq = result.qpos[scene.robot.base_qpos_adr + 3 : scene.robot.base_qpos_adr + 7]
+    pitch = np.arcsin(2.0 * (w * y - zq * x))
+    expected = cfg.control.locomotion.stand.hip_hinge.pitch(z)
+    assert expected > 0.1 and pitch == pytest.approx(expected, abs=np.radians(1.0))
+    # With the bound raised above that squat the pelvis stays on the bound, or the targets
+    # are reported unreachable: never a squat the controller clips.
+    high = WholeBodyIK(scene, dataclasses.replace(cfg.control.ik, pelvis_height_range=[z + 0.05, hi]), cfg.robot)
+    bounded = high.solve(q0, targets, joint_sets=["full_body"])
+    if bounded.success:
+        assert _pelvis_z(scene, bounded.qpos) >= z + 0.05 - 1e-3
     else:
-        assert result.reason.startswith("unreachable")
-    # With the bound lowered the same targets are reached by squatting below the old bound:
-    # the bound, not the targets, held the pelvis up.
-    low = WholeBodyIK(scene, dataclasses.replace(cfg.control.ik, pelvis_height_range=[0.30, hi]), cfg.robot)
-    lowered = low.solve(q0, targets, joint_sets=["full_body"])
-    assert lowered.success, lowered.reason
-    assert 0.30 - 1e-3 <= _pelvis_z(scene, lowered.qpos) < lo
+        assert bounded.reason.startswith("unreachable")
 
 
 def test_solutions_are_level_and_centred_like_the_standing_controller(setup):
+    # a reach that keeps the pelvis above stand.hip_hinge.height: level, as the controller holds it
     _, scene, env, ik = setup
     q0 = env.data.qpos.copy()
     palm = _site(scene.model, env.data, "right_palm")

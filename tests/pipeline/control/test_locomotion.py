@@ -86,6 +86,50 @@ def test_squat_lowers_the_pelvis(setup):
     assert float(env.data.qpos[2]) < 0.58
 
 
+def test_deep_squat_survives_a_waist_step_on_the_way_up(setup):
+    """Down to the range's low end with the waist pitched 0.52 rad, then the waist target
+    jumps to 0 at the bottom and the pelvis goes back up (the rise tipped the robot backward
+    from 0.45 m before the hip hinge and the upper-body slew limit)."""
+    cfg, _, _, upper = setup
+    env, ctl = _reset(setup)
+    stand = cfg.control.locomotion.stand
+    low = stand.pelvis_height_range[0]
+    r = env.scene.robot
+    n_sub = round(cfg.sim.physics_hz * ctl.dt)
+    ctrl = np.zeros(env.model.nu)
+    waist = UPPER_BODY_JOINTS.index("waist_pitch_joint")
+    bottom = {}
+    while env.time < 7.5:
+        down = env.time < 4.0
+        targets = upper.copy()
+        targets[waist] = 0.52 if down else 0.0
+        ctrl[r.motor_ids] = ctl.step(env, np.array([0.0, 0.0, 0.0, low if down else WALK_HEIGHT]), targets)
+        env.step(ctrl, n=n_sub)
+        if down:
+            R = ctl.robot.get_T_world_frame("pelvis")[:3, :3]
+            bottom = {"z": float(env.data.qpos[2]), "pitch": float(np.arctan2(-R[2, 0], R[0, 0]))}
+    assert not ctl.status.fell, ctl.status.fall_reason
+    assert bottom["z"] == pytest.approx(low, abs=0.02)
+    # the hinge pitches the pelvis forward at the bottom, as commanded
+    assert bottom["pitch"] == pytest.approx(stand.hip_hinge.pitch(low), abs=0.05)
+    assert float(env.data.qpos[2]) == pytest.approx(WALK_HEIGHT, abs=0.02)
+
+
+def test_upper_body_targets_are_slew_limited(setup):
+    cfg, _, _, upper = setup
+    _, ctl = _reset(setup)
+    waist = UPPER_BODY_JOINTS.index("waist_pitch_joint")
+    targets = upper.copy()
+    targets[waist] = 0.5
+    step = cfg.control.locomotion.stand.upper_body_rate * ctl.dt * ctl.every
+    start = ctl._upper[waist]
+    out = ctl._slew_upper_body(targets)
+    assert out[waist] == pytest.approx(start + step)
+    for _ in range(1000):
+        out = ctl._slew_upper_body(targets)
+    assert np.allclose(out, targets)  # the target is reached, not just approached
+
+
 def test_fall_is_detected_and_reported(setup):
     env, ctl = _reset(setup)
     _run(setup, 2.0, lambda t: (0.0, 0.0, 0.0, WALK_HEIGHT), push=lambda t: (0.0, 800.0, 0.0))

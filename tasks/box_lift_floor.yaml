@@ -52,3 +52,16 @@ examples:
   - name: lifted_tilted_45_deg  # cos 45 = 0.71 < 0.8
     success: false
     objects: {box: {pos: [0.5, 0.0, 0.45], euler_deg: [0.0, 45.0, 180.0]}}
+# Scripted source demonstration (pipeline/task/demo.py), poses in the box's frame (yaw 180:
+# local +x points to world -x, toward the robot's start; local -y is the robot's left). The
+# robot stops with its ankles 0.34 m behind the palms: the squat pitches the pelvis forward
+# (stand.hip_hinge) and the knees come forward, so the palms hold the box's near half.
+demo:
+  steps:
+    - {label: approach, walk_to: {object: box, pos: [0.53, 0.0], yaw_deg: 180.0}}
+    - {label: pre_contact, reach: {object: box, palms: {left_palm: [0.16, -0.26, 0.20], right_palm: [0.16, 0.26, 0.20]}}}
+    - {label: lower, reach: {object: box, palms: {left_palm: [0.16, -0.26, 0.07], right_palm: [0.16, 0.26, 0.07]}, tolerance: 0.04}}
+    - {label: contact, reach: {object: box, palms: {left_palm: [0.16, -0.17, 0.07], right_palm: [0.16, 0.17, 0.07]}, tolerance: 0.04}}
+    - {label: grasp, grasp: {left: 1.0, right: 1.0}}
+    - {label: lift, move: {palms: {left_palm: [0.0, 0.0, 0.30], right_palm: [0.0, 0.0, 0.30]}, tolerance: 0.04}}
+    - {label: hold, hold: 1.0}

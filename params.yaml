@@ -674,6 +674,9 @@ generate_demos:
   collision_check: true
   locomotion_interleaving: true
   track_orientation: true
+  palm_feedback:
+    gain: 0.0
+    max_offset: 0.03
   settle_s: 0.5
   walk_timeout_s: 30.0
   keep_rejected: false

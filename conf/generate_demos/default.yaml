@@ -10,6 +10,11 @@ init_noise: {joint: 0.02, base_xy: 0.03, base_yaw_deg: 3.0}
 collision_check: true
 locomotion_interleaving: true
 track_orientation: true
+# Optional closed loop on the replayed palms (toward the source's measured palm poses,
+# adapted). Off: with the current whole-body IK the open-loop replay makes the push's contact
+# and the feedback's extra press tips the pushed cart into the hips (push_shelf_forward 1/5
+# trials with gain 0.1, 4/5 without).
+palm_feedback: {gain: 0.0, max_offset: 0.03}
 settle_s: 0.5
 walk_timeout_s: 30.0
 keep_rejected: false

@@ -18,6 +18,9 @@ class SkillPlan:
     stance: np.ndarray  # pelvis (x, y, yaw) in the object's planar frame
     poses: dict[str, np.ndarray]  # ee -> [F, 7] (pos + quat wxyz) in the start frame
     frames: tuple[int, int]  # source state frames [approach_start, end]
+    # ee -> [F, 7]: where the source's palms really were (``poses`` may be the commanded ones,
+    # which include the source's tracking error and the depth of a press)
+    measured: dict[str, np.ndarray] | None = None
 
 
 def plans_from_skills(doc: dict) -> dict[str, SkillPlan]:
@@ -33,6 +36,7 @@ def plans_from_skills(doc: dict) -> dict[str, SkillPlan]:
                 for e, p in s.get("ee_targets_in_start_frame", s["ee_poses_in_start_frame"]).items()
             },
             frames=(int(s["frame_range"][0]), int(s["frame_range"][1])),
+            measured={e: np.asarray(p, float) for e, p in s["ee_poses_in_start_frame"].items()},
         )
         for s in doc["skills"]
     }
@@ -43,10 +47,13 @@ def object_pose(model, data, name: str) -> tuple[np.ndarray, np.ndarray]:
     return data.xpos[body].copy(), data.xmat[body].reshape(3, 3).copy()
 
 
-def world_targets(plan: SkillPlan, pos: np.ndarray, rot: np.ndarray, k: int) -> dict[str, tuple]:
-    """World (position, rotation) of each end-effector at segment frame ``k``."""
+def world_targets(
+    plan: SkillPlan, pos: np.ndarray, rot: np.ndarray, k: int, measured: bool = False
+) -> dict[str, tuple]:
+    """World (position, rotation) of each end-effector at segment frame ``k`` (of the source's
+    measured palms with ``measured``)."""
     out = {}
-    for ee, poses in plan.poses.items():
+    for ee, poses in (plan.measured if measured and plan.measured else plan.poses).items():
         p = poses[min(k, len(poses) - 1)]
         r = np.zeros(9)
         mujoco.mju_quat2Mat(r, p[3:7])

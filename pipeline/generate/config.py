@@ -17,6 +17,16 @@ class InitNoise:
 
 
 @dataclass
+class PalmFeedback:
+    """Closed loop on the replayed palms: each step adds ``gain`` x (the source's measured palm
+    position, adapted - the measured one) to an offset of the commanded targets, at most
+    ``max_offset`` m long. ``gain=0``: the open-loop replay of the commanded poses."""
+
+    gain: float = MISSING
+    max_offset: float = MISSING
+
+
+@dataclass
 class RenderSettings:
     cameras: list[str] = MISSING
     image_height: int = MISSING
@@ -38,6 +48,7 @@ class GenerateConfig:
     collision_check: bool = MISSING  # sphere-model check of the walk to the switch state
     locomotion_interleaving: bool = MISSING  # False: retarget from the start stance (DexMimicGen)
     track_orientation: bool = MISSING  # palm orientation targets too (else positions only)
+    palm_feedback: PalmFeedback = field(default_factory=PalmFeedback)
     settle_s: float = MISSING  # standing time after the last skill before judging
     walk_timeout_s: float = MISSING
     keep_rejected: bool = MISSING  # keep rejected trials' MCAP episodes (for debugging)

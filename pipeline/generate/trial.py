@@ -4,6 +4,7 @@ adapted skill through whole-body IK with motion noise; judge it by the task pred
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -29,6 +30,12 @@ from pipeline.task.success import SuccessEvaluator
 DETOUR_OFFSETS = (0.8, -0.8, 1.1, -1.1, 1.4, -1.4)
 
 HOLD_DIST = 0.03  # m: a grasping hand this close to an object holds it (path checks carry it)
+
+# A transfer walk (the source walked holding an object) is capped at the source walk's own
+# command magnitudes, but at least this share of the facade's caps in each component, so that
+# a correction the source never needed (a sideways step, a turn) stays possible.
+SOURCE_SPEED_FLOOR = 0.25
+MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this close to the source's
 
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
@@ -69,6 +76,8 @@ class TrialRunner:
         self.checker = checker
         self.controller = WholeBodyController(env, cfg)
         self.evaluator = SuccessEvaluator(env.scene)
+        self.walk_speeds = {name: self._source_walk_speed(plan) for name, plan in plans.items()}
+        self.source_turns = {name: self._source_turn(plan) for name, plan in plans.items()}
 
     # ----------------------------------------------------------------- setup
     def _initial_state(self, seed: int, rng: np.random.Generator) -> None:
@@ -82,6 +91,69 @@ class TrialRunner:
         q[a + 3 : a + 7] = yaw_quat(yaw + math.radians(rng.uniform(-n.base_yaw_deg, n.base_yaw_deg)))
         mujoco.mj_forward(env.model, env.data)
         self.controller.reset()
+
+    def _source_walk_speed(self, plan: SkillPlan) -> list[float] | None:
+        """Speed caps [vx, vy, yaw rate] for the walk to ``plan``'s stance when the source made
+        that walk holding an object (a carry, a push: part of the skill, HumanoidMimicGen's
+        transfer), else None (the facade's caps). The walk is the source's between the end of
+        the skill before ``plan`` and ``plan``'s start; the caps are its largest commands."""
+        a, window = self.grasp_src, self._source_walk_window(plan)
+        if not window.any():
+            return None
+        cmd, grasp = np.abs(a.data[window, -6:-3]), a.data[window, -2:]
+        walking = np.any(cmd > 1e-6, axis=1)
+        if not walking.any() or not np.any(grasp[walking] > 0):
+            return None
+        default = np.asarray(self.controller.cfg.walk_to.max_speed, float)
+        return np.clip(cmd[walking].max(axis=0), SOURCE_SPEED_FLOOR * default, default).tolist()
+
+    def _source_walk_window(self, plan: SkillPlan) -> np.ndarray:
+        """Mask of the source's action samples between the skill before ``plan`` and ``plan``."""
+        before = [p.frames[1] for p in self.plans.values() if p.frames[1] < plan.frames[0]]
+        t0, t1 = (max(before) if before else 0) / self.state_hz, plan.frames[0] / self.state_hz
+        return (self.grasp_src.t >= t0) & (self.grasp_src.t <= t1)
+
+    def _source_turn(self, plan: SkillPlan) -> float:
+        """The source walk's turn before ``plan`` (rad): its yaw-rate commands, integrated."""
+        a, window = self.grasp_src, self._source_walk_window(plan)
+        dt = float(np.median(np.diff(a.t))) if len(a.t) > 1 else 0.0
+        return float(np.sum(a.data[window, -4]) * dt)
+
+    def _transfer_goal(self, plan: SkillPlan, pos: np.ndarray, rot: np.ndarray, stance) -> tuple:
+        """The stance of a transfer walk, object-centric: the held palms (and so the object in
+        them) arrive where the source's were at the transfer's start, in the target's frame.
+        The pelvis keeps ``stance``'s heading; its position absorbs how differently this trial
+        holds the object (a grip a few cm further out moves the stance back by as much), at
+        most ``MAX_TRANSFER_SHIFT`` m from ``stance``."""
+        env = self.env
+        a = env.scene.robot.base_qpos_adr
+        base, heading = env.data.qpos[a : a + 2].copy(), self.controller.base_pose[1]
+        c, s = math.cos(stance[2]), math.sin(stance[2])
+        to_goal = np.array([[c, -s], [s, c]])
+        c0, s0 = math.cos(heading), math.sin(heading)
+        to_body = np.array([[c0, s0], [-s0, c0]])
+        sites = env.scene.robot.palm_site_ids
+        shifts = []
+        for ee, poses in (plan.measured or plan.poses).items():
+            want = (pos + rot @ poses[0][:3])[:2]
+            in_body = to_body @ (env.data.site_xpos[sites[ee.split("_")[0]]][:2] - base)
+            shifts.append(want - to_goal @ in_body - np.asarray(stance[:2]))
+        shift = np.mean(shifts, axis=0)
+        norm = float(np.linalg.norm(shift))
+        if norm > MAX_TRANSFER_SHIFT:
+            shift *= MAX_TRANSFER_SHIFT / norm
+        return float(stance[0] + shift[0]), float(stance[1] + shift[1]), float(stance[2])
+
+    def _walk(self, waypoint, speed: list[float] | None):
+        """The facade's walk to ``waypoint``, under the ``speed`` caps if given (this walk only)."""
+        c = self.controller
+        default = c.cfg.walk_to
+        if speed is not None:
+            c.cfg.walk_to = dataclasses.replace(default, max_speed=list(speed))
+        try:
+            return c.walk_to(*waypoint, timeout_s=self.gen.walk_timeout_s)
+        finally:
+            c.cfg.walk_to = default
 
     def _grasp_at(self, plan: SkillPlan, k: int) -> np.ndarray:
         """Source grasp signals at segment step ``k`` (the dataset rate, from the segment start)."""
@@ -116,10 +188,12 @@ class TrialRunner:
                 if not ok:
                     break
             if not result.reason:
-                c.stand(self.gen.settle_s)
+                settle = c.stand(self.gen.settle_s)
                 success = self.evaluator.result()
                 if success.ever:
                     result.accepted = True
+                elif not settle.ok:  # cut short (a contact, a fall): judged with the object still moving
+                    self._fail(settle, result, ["settle"])
                 else:
                     result.reason = self._why_false()
             result.sim_s = env.time - t0
@@ -145,6 +219,12 @@ class TrialRunner:
         pos, rot = object_pose(env.model, env.data, lead.object)
         if gen.locomotion_interleaving:
             goal = world_stance(lead, pos, rot)
+            if self.walk_speeds[lead.name] is not None and self._held_objects():
+                if self.checker is not None and not self._collides(lead.object):
+                    # A marked zone: only its position matters (its yaw is no face to place
+                    # against); the walk turns as much as the source's did, a push goes straight.
+                    goal = (*goal[:2], self.controller.base_pose[1] + self.source_turns[lead.name])
+                goal = self._transfer_goal(lead, pos, rot, goal)
             route = [goal]
             if gen.collision_check and self.checker is not None:
                 route, blocked = self._plan_route(goal, lead.object)
@@ -152,7 +232,7 @@ class TrialRunner:
                     result.reason, result.detail = "collision_planned", blocked
                     return False
             for waypoint in route:
-                walk = c.walk_to(*waypoint, timeout_s=gen.walk_timeout_s)
+                walk = self._walk(waypoint, self.walk_speeds[lead.name])
                 if not walk.ok:
                     return self._fail(walk, result, names)
             pos, rot = object_pose(env.model, env.data, lead.object)
@@ -160,13 +240,26 @@ class TrialRunner:
         step = max(1, round(self.state_hz / env.scene.sim_cfg.dataset_hz))
         steps = max(1, (frames - 1) // step + 1)
         frozen = {plan.name: object_pose(env.model, env.data, plan.object) for plan in plans}
+        palms = env.data.site_xpos
+        sites = env.scene.robot.palm_site_ids
+        offset: dict[str, np.ndarray] = {}
 
         def targets(k: int) -> list[PalmTarget]:
+            """The source's commanded palm poses in the object's frame, shifted by the integrated
+            error of the measured palms against the source's measured ones: the replay then
+            makes the source's contacts, whatever the arm's sag from this stance."""
             out = []
             for plan in plans:
                 p, r = frozen[plan.name]
+                want = world_targets(plan, p, r, k * step, measured=True)
                 for ee, (tp, tr) in world_targets(plan, p, r, k * step).items():
-                    out.append(PalmTarget(ee, tp, tr if gen.track_orientation else None))
+                    err = want[ee][0] - palms[sites[ee.split("_")[0]]]
+                    o = offset.get(ee, np.zeros(3)) + gen.palm_feedback.gain * err
+                    norm = float(np.linalg.norm(o))
+                    if norm > gen.palm_feedback.max_offset:
+                        o *= gen.palm_feedback.max_offset / norm
+                    offset[ee] = o
+                    out.append(PalmTarget(ee, tp + o, tr if gen.track_orientation else None))
             return out
 
         def grasp(k: int) -> np.ndarray:
@@ -192,6 +285,29 @@ class TrialRunner:
                          TIMEOUT: "walk_timeout"}.get(motion.status, "predicate_false")  # fmt: skip
         result.detail = f"{'+'.join(names)}: {motion.reason}"
         return False
+
+    def _carried_objects(self) -> list[str]:
+        """The held objects and, transitively, the task objects resting on or against them (a
+        box on a pushed cart goes along with it)."""
+        env = self.env
+        m, d = env.model, env.data
+        carried = self._held_objects()
+        body_of = {}
+        for obj in env.scene.task.objects:
+            for b in env.scene.entities[obj.name].subtree_body_ids:
+                body_of[int(b)] = obj.name
+        touching = set()
+        for i in range(d.ncon):
+            c = d.contact[i]
+            a, b = body_of.get(int(m.geom_bodyid[c.geom1])), body_of.get(int(m.geom_bodyid[c.geom2]))
+            if a and b and a != b:
+                touching |= {(a, b), (b, a)}
+        grew = True
+        while grew:
+            new = {b for a, b in touching if a in carried and b not in carried}
+            carried += sorted(new)
+            grew = bool(new)
+        return carried
 
     def _held_objects(self) -> list[str]:
         """Task objects a palm holds now: its grasp signal is on and the hand is within
@@ -233,6 +349,11 @@ class TrialRunner:
                 return [via, goal], ""
         return [goal], blocked
 
+    def _collides(self, entity: str) -> bool:
+        """Whether the sphere model has world spheres of ``entity`` (a marked zone has none)."""
+        bodies = set(self.checker.entities.get(entity, ()))
+        return any(b in bodies for b in self.checker.world_bodies)
+
     def _path_blocked(self, goal, start_xy=None, target: str | None = None) -> str:
         """Sphere-model check of the straight walk to ``goal`` (the current body pose slid
         along the base path, from ``start_xy`` if given): a reason when it collides. While
@@ -247,10 +368,10 @@ class TrialRunner:
         end[a : a + 2] = goal[:2]
         end[a + 3 : a + 7] = yaw_quat(goal[2])
         self.checker.set_world(env.data)
-        held = self._held_objects()
+        held = self._carried_objects()
         for obj in held:  # carried along: the straight-slide check would leave it behind
             self.checker.allowed[:, self.checker._targets(obj)] = True
-        if held and target is not None:
+        if held and target is not None and self._collides(target):  # a zone has nothing to touch
             m = env.model
             for side in ("left", "right"):
                 for body in {int(m.geom_bodyid[g]) for g in hand_geoms(m, f"{side}_palm")}:

@@ -483,6 +483,10 @@ control:
       - 0.3
       - 1.0
       step_tolerance: 0.01
+      com_supports: 4
+      com_end_weight: 1000.0
+      com_join_tolerance: 0.01
+      com_feedforward_max_speed: 0.3
     solver:
       feet:
         kp: 300.0
@@ -507,6 +511,7 @@ control:
       posture:
         kp: 100.0
         weight: 0.001
+      com_feedforward: 1.0
       torque_limits: true
       joint_limits: false
     stand:
@@ -531,6 +536,7 @@ control:
       - 0.12
       - 0.1
       min_feet_width: 0.16
+      max_feet_width: 0.45
       min_time_left: 0.05
     fall:
       min_pelvis_height: 0.3

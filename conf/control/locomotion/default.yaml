@@ -22,6 +22,10 @@ gait:
   command_deadband: [0.01, 0.01, 0.02]
   max_accel: [0.5, 0.3, 1.0]
   step_tolerance: 0.01
+  com_supports: 4  # two steps: the CoM replanned from the measured state joins placo's plan there
+  com_end_weight: 1000.0
+  com_join_tolerance: 0.01
+  com_feedforward_max_speed: 0.3  # lateral CoM acceleration feed-forward below it (see gait.py)
 solver:
   feet: {kp: 300.0, weight: 10.0}
   contact: {length: 0.17, width: 0.07, mu: 0.8, weight_moments: 1.0e-3}
@@ -30,6 +34,7 @@ solver:
   pelvis_height: {kp: 100.0, weight: 1.0}
   upper_body: {kp: 200.0, weight: 1.0}
   posture: {kp: 100.0, weight: 1.0e-3}
+  com_feedforward: 1.0  # without it the DCM lags the plan by ~2.5 cm in every single support
   torque_limits: true
   joint_limits: false
 stand:
@@ -47,6 +52,7 @@ push_recovery:
   step_deadband: 0.02
   max_offset: [0.12, 0.10]
   min_feet_width: 0.16
+  max_feet_width: 0.45
   min_time_left: 0.05
 fall:
   min_pelvis_height: 0.3

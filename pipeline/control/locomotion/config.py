@@ -30,6 +30,10 @@ class GaitConfig:
     command_deadband: list[float] = MISSING  # [vx, vy, yaw_rate] below which the robot stands
     max_accel: list[float] = MISSING  # [m/s^2, m/s^2, rad/s^2] slew limit of the velocity command
     step_tolerance: float = MISSING  # m (rad): smaller step changes do not trigger a replan
+    com_supports: int = MISSING  # supports the CoM is replanned over from a measured state (com_plan.py)
+    com_end_weight: float = MISSING  # soft weight joining that CoM plan to placo's (ZMP tracking: 1)
+    com_join_tolerance: float = MISSING  # m of DCM difference below which that plan has joined placo's
+    com_feedforward_max_speed: float = MISSING  # m/s, forward speed above which no CoM acceleration is fed forward
 
 
 @dataclass
@@ -57,6 +61,7 @@ class SolverConfig:
     pelvis_height: TaskGains = field(default_factory=TaskGains)
     upper_body: TaskGains = field(default_factory=TaskGains)  # joint targets given by the caller
     posture: TaskGains = field(default_factory=TaskGains)  # weak regulariser toward home (legs)
+    com_feedforward: float = MISSING  # share of the planned CoM acceleration fed forward to the CoM task
     torque_limits: bool = MISSING
     joint_limits: bool = MISSING  # on, the first solve is infeasible (DESIGN.md)
 
@@ -99,6 +104,7 @@ class PushRecoveryConfig:
     step_deadband: float = MISSING  # m, smaller footstep corrections are not replanned
     max_offset: list[float] = MISSING  # m, [forward, lateral] bound on the offset
     min_feet_width: float = MISSING  # m, the landing foot never comes laterally closer
+    max_feet_width: float = MISSING  # m, nor farther (leg reach)
     min_time_left: float = MISSING  # s, no footstep change this close to touchdown
 
 

@@ -93,10 +93,11 @@ class LocomotionController:
         self._tick, self._t, self._height, self._height_bias = 0, 0.0, 0.0, 0.0
         self._vel = np.zeros(3)
         self._upper = np.zeros(len(UPPER_BODY_JOINTS))
-        self._adapted_phase, self._compensated = None, np.zeros(2)
         self._stand: GaitSample | None = None
         self._com, self._com_vel = np.zeros(3), np.zeros(3)
-        self._phase_dcm_end = np.zeros(2)
+        # push recovery: the single support being corrected, placo's plan when it began, and
+        # the footstep offset (stance frame) already applied in it
+        self._phase, self._reference, self._compensated = None, None, np.zeros(2)
         import placo
 
         self._left = placo.HumanoidRobot_Side.left
@@ -113,9 +114,9 @@ class LocomotionController:
         self._height = float(self.robot.get_T_world_frame("pelvis")[2, 3])
         self._height_bias = 0.0
         self._tau[:] = 0.0
-        self._adapted_phase, self._compensated = None, np.zeros(2)
         self._vel = np.zeros(3)
         self._upper = np.array([self.robot.get_joint(n) for n in UPPER_BODY_JOINTS])
+        self._phase, self._reference, self._compensated = None, None, np.zeros(2)
 
     def step(self, env, command: np.ndarray, upper_body_targets: np.ndarray) -> np.ndarray:
         """Torques for ``scene.robot.motor_ids`` for the next control period.
@@ -224,73 +225,70 @@ class LocomotionController:
         except RuntimeError:
             return  # no plan from here: keep standing, try again next tick
         self.status.mode = WALKING
-        self._adapted_phase, self._compensated = None, np.zeros(2)
 
     def _walk(self, step: np.ndarray, wanted: bool) -> None:
         gait, t = self.gait, self._t
         gait.command(step, stop=not wanted)
-        offset, increment = self._push_offset(t)
-        if gait.update(t, offset) and offset is not None:
-            self._compensated = self._compensated + increment
-            self.status.push_adaptations += 1
+        offset = self._push_offset(t)
+        # after a push the walk is replanned from the measured CoM state, not the planned one
+        com_state = None if offset is None else (self._com, self._com_vel)
+        if gait.update(t, offset, com_state):
+            self.status.push_adaptations += offset is not None
+        else:
+            gait.extend_com_plan(t)
         if gait.finished(t):
             end = gait.sample(gait.trajectory.t_end)
             self._stand = self._stand_sample({s: _flat(end.feet[s]) for s in SIDES})
             gait.trajectory = None
+            gait.com_plan = None
             self.status.mode = STANDING
 
     def _push_offset(self, t: float):
-        """Footstep offset for the DCM error predicted at touchdown, not yet compensated.
+        """Landing-footstep offset that captures the measured DCM, or ``None`` when none is needed.
 
-        The measured DCM diverges from the stance CoP exponentially, so the error at the end
-        of this single support is ``e_T = xi_T - xi_ref_T`` with ``xi_T = p + (xi - p) e^(w tau)``
-        (``p`` the planned ZMP, ``tau`` the time left). Moving the landing footstep (and the
-        walk after it) by ``e_T`` puts the measured DCM where the shifted plan expects it.
-        ``xi_ref_T`` is the plan's end-of-support DCM as it was before this support's first
-        correction, so repeated corrections only add what is new.
-
-        Returns ``(offset, total)``, both ``None`` when no correction is needed.
+        The DCM ``xi = c + c'/w`` obeys ``xi' = w (xi - zmp)``: with the planned ZMP its error to
+        the planned DCM grows as ``e_T = (xi - xi_ref) e^(w tau)`` until touchdown (``tau`` the time
+        left in this single support). Moving the landing footstep (and the walk after it) by
+        ``e_T`` puts the measured DCM where the shifted plan expects it relative to the new
+        support. ``xi_ref`` is placo's plan as it was when this single support began: placo plans
+        from its own (undisturbed) CoM state, so its DCM stays consistent with the footsteps,
+        and freezing it for the support keeps the correction from chasing replans that move with
+        the footsteps; repeated corrections only add what is new. What a bounded step could not
+        absorb is measured against the next support's plan and corrected by the next step.
         """
-        pr, traj = self.cfg.push_recovery, self.gait.trajectory
-        if not pr.enabled or self.gait.stopping or traj.support_is_both(t):
-            return None, None
-        w = self.gait.omega
+        pr, gait = self.cfg.push_recovery, self.gait
+        traj = gait.trajectory
+        if not pr.enabled or gait.stopping or traj.support_is_both(t):
+            return None
+        w = gait.omega
         t_end = float(traj.get_part_t_end(t))
+        tau = max(0.0, t_end - t)
+        stance = "left" if traj.support_side(t) == self._left else "right"
         # a replan restarts the trajectory's parts at the replan time: the support is known
         # by its side and its end instead
-        phase = (str(traj.support_side(t)), round(t_end, 3))
-        if phase != self._adapted_phase:
-            self._adapted_phase, self._compensated = phase, np.zeros(2)
-            self._phase_dcm_end = np.asarray(traj.get_part_end_dcm(t, w))
-        tau = max(0.0, t_end - t)
-        xi = self._com[:2] + self._com_vel[:2] / w
-        error = np.linalg.norm(xi - np.asarray(traj.get_p_world_DCM(t, w)))
-        if tau < pr.min_time_left or (error < pr.deadband and not np.any(self._compensated)):
-            return None, None
-        p = np.asarray(traj.get_p_world_ZMP(t, w))[:2]
-        total = pr.gain * ((p + (xi - p) * np.exp(w * tau)) - self._phase_dcm_end)
-        increment = total - self._compensated
-        if np.linalg.norm(increment) < pr.step_deadband:
-            return None, None
-        # bound the offset in the stance foot's frame (forward, lateral), then back to the world
-        stance = "left" if traj.support_side(t) == self._left else "right"
+        phase = (stance, round(t_end, 3))
+        if phase != self._phase:
+            self._phase, self._reference, self._compensated = phase, traj, np.zeros(2)
+        error = self._com[:2] + self._com_vel[:2] / w - np.asarray(self._reference.get_p_world_DCM(t, w))
+        if tau < pr.min_time_left or (not np.any(self._compensated) and np.linalg.norm(error) < pr.deadband):
+            return None
         T_stance = traj.get_T_world_left(t) if stance == "left" else traj.get_T_world_right(t)
         T_land = traj.get_T_world_right(t_end) if stance == "left" else traj.get_T_world_left(t_end)
         yaw = _yaw(T_stance)
         c, s = np.cos(yaw), np.sin(yaw)
         R = np.array([[c, s], [-s, c]])  # world -> stance frame
-        local = R @ increment
-        local = np.clip(local, -np.asarray(pr.max_offset), np.asarray(pr.max_offset))
-        # the landing foot must stay on its own side of the stance foot (no crossing)
+        # bound the total offset of this support in the stance foot's frame (forward, lateral)
+        bound = np.asarray(pr.max_offset)
+        local = np.clip(pr.gain * (R @ error) * np.exp(w * tau), -bound, bound) - self._compensated
+        # the landing foot stays on its own side of the stance foot (no crossing), within reach
         land = R @ (np.asarray(T_land)[:2, 3] - np.asarray(T_stance)[:2, 3])
         side = 1.0 if stance == "right" else -1.0  # the landing foot is +y of a right stance
-        lateral = side * (land[1] + local[1])
-        if lateral < pr.min_feet_width:
-            local[1] += side * (pr.min_feet_width - lateral)
-        offset = R.T @ local
-        if np.linalg.norm(offset) < pr.step_deadband:
-            return None, None
-        return offset, offset
+        lateral = float(np.clip(side * (land[1] + local[1]), pr.min_feet_width, pr.max_feet_width))
+        local[1] = side * lateral - land[1]
+        if np.linalg.norm(local) < pr.step_deadband:
+            return None
+        self._compensated = self._compensated + local
+        return R.T @ local
 
     def _stand_here(self) -> None:
         feet = {s: _flat(self.robot.get_T_world_frame(f"{s}_foot")) for s in SIDES}
@@ -307,12 +305,13 @@ class LocomotionController:
             support={s: True for s in SIDES},
             com=mid,
             com_vel=zero,
+            com_acc=zero,
             dcm=mid[:2],
             yaw=yaw,
         )
 
     def _apply(self, ref: GaitSample) -> None:
         self.wbc.set_feet(ref.feet, ref.feet_vel, ref.support)
-        self.wbc.set_com(ref.com, ref.com_vel)
+        self.wbc.set_com(ref.com, ref.com_vel, ref.com_acc * self.cfg.solver.com_feedforward)
         pitch = self.cfg.stand.hip_hinge.pitch(self._height)
         self.wbc.set_pelvis(ref.yaw, self._height + self._height_bias, pitch)

@@ -10,10 +10,12 @@ horizon has shrunk by a step.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 import numpy as np
 
+from pipeline.control.locomotion.com_plan import CoMPlan
 from pipeline.control.locomotion.config import GaitConfig
 
 SIDES = ("left", "right")
@@ -28,6 +30,7 @@ class GaitSample:
     support: dict[str, bool]  # side -> in contact
     com: np.ndarray  # planned CoM position (world; z = LIPM height)
     com_vel: np.ndarray
+    com_acc: np.ndarray  # planned CoM acceleration fed forward to the CoM task (its lateral part)
     dcm: np.ndarray  # planned DCM (x, y)
     yaw: float  # planned trunk yaw
 
@@ -78,6 +81,8 @@ class GaitPlanner:
         self._last_replan = -np.inf
         self._planned_for = None  # (step, stopping) the trajectory was last planned with
         self.replans = 0
+        # CoM reference re-solved from a given (measured) state; None: placo's CoM plan
+        self.com_plan: CoMPlan | None = None
 
     @property
     def active(self) -> bool:
@@ -95,6 +100,7 @@ class GaitPlanner:
         steps = self.footsteps.plan(side, left, right)
         supports = placo.FootstepsPlanner.make_supports(steps, t, True, self.params.has_double_support(), True)
         self.trajectory = self.wpg.plan(supports, np.asarray(com, dtype=float), t)
+        self.com_plan = None
         self._last_replan, self._planned_for = t, (tuple(self.step), False)
         self.replans += 1
 
@@ -105,12 +111,14 @@ class GaitPlanner:
     def finished(self, t: float) -> bool:
         return self.trajectory is None or t >= self.trajectory.t_end
 
-    def update(self, t: float, dcm_offset: np.ndarray | None = None) -> bool:
+    def update(self, t: float, dcm_offset: np.ndarray | None = None, com_state=None) -> bool:
         """Replan if it is allowed and useful now. Returns True when it replanned.
 
         Args:
             t: controller time.
             dcm_offset: world (x, y) offset to add to the next landing footstep (push recovery).
+            com_state: ``(pos, vel)`` of the CoM (world xy) to replan the CoM from (the measured
+                state after a push); ``None`` continues the current CoM reference.
         """
         traj = self.trajectory
         if traj is None or t - self._last_replan < self.cfg.replan_period_s:
@@ -129,7 +137,29 @@ class GaitPlanner:
         supports = self.wpg.replan_supports(self.footsteps, traj, t, self._last_replan)
         if dcm_offset is not None:
             _shift_future_footsteps(supports, dcm_offset)
-        self.trajectory = self.wpg.replan(supports, traj, t)
+        seed = None
+        if com_state is not None:
+            seed = (np.asarray(com_state[0])[:2], np.asarray(com_state[1])[:2], self.com_acc(t))
+        elif self.recovering(t):
+            # placo replans from its own CoM plan, which is not the reference while recovering
+            seed = (self.com_plan.pos(t), self.com_plan.vel(t), self.com_plan.acc(t))
+        new = self.wpg.replan(supports, traj, t)
+        if not new.replan_success and dcm_offset is not None:
+            # a large footstep shift can make placo's hard ZMP-in-support constraints infeasible
+            # from its planned CoM state; its soft variant (weight 1000) still plans it
+            self.wpg.soft = True
+            new = self.wpg.replan(supports, traj, t)
+            self.wpg.soft = False
+        self.trajectory = new
+        if not new.replan_success:
+            # placo could not plan its CoM and returned the old trajectory, trimmed: the old
+            # supports (and the CoM plan made for them) stay
+            self._last_replan = t
+            return False
+        self.com_plan = None
+        if seed is not None and self.cfg.com_supports > 0:
+            with contextlib.suppress(RuntimeError):  # infeasible from this state: placo's CoM plan
+                self.com_plan = self._com_plan(t, *seed)
         self._last_replan, self._planned_for = t, wanted
         self.replans += 1
         return True
@@ -146,15 +176,71 @@ class GaitPlanner:
             # placo's foot velocity is only defined for a swinging foot
             vel[side] = np.zeros(3) if support[side] else np.asarray(traj.get_v_world_foot(s, t))
         R = traj.get_R_world_trunk(t)
+        com = np.asarray(traj.get_p_world_CoM(t))
+        com_vel = np.asarray(traj.get_v_world_CoM(t))
+        acc = np.asarray(traj.get_a_world_CoM(t))[:2]
+        if self._own(t):
+            com[:2], com_vel[:2], acc = self.com_plan.pos(t), self.com_plan.vel(t), self.com_plan.acc(t)
+        # Fed forward sideways, and only in slow walks: it halves the lateral DCM lag (push
+        # recovery needs that), but at 0.4 m/s it drives a growing pelvis-yaw oscillation.
+        com_acc = np.zeros(3)
+        if abs(self.step[0]) <= self.cfg.com_feedforward_max_speed * self.step_period:
+            yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+            lateral = np.array([-np.sin(yaw), np.cos(yaw)])
+            com_acc[:2] = lateral * float(lateral @ acc)
         return GaitSample(
             feet=feet,
             feet_vel=vel,
             support=support,
-            com=np.asarray(traj.get_p_world_CoM(t)),
-            com_vel=np.asarray(traj.get_v_world_CoM(t)),
-            dcm=np.asarray(traj.get_p_world_DCM(t, self.omega)),
+            com=com,
+            com_vel=com_vel,
+            com_acc=com_acc,
+            dcm=com[:2] + com_vel[:2] / self.omega,
             yaw=float(np.arctan2(R[1, 0], R[0, 0])),
         )
+
+    def _com_plan(self, t, pos, vel, acc) -> CoMPlan:
+        cfg = self.cfg
+        return CoMPlan(self.wpg, self.params, self.trajectory, t, pos, vel, acc, cfg.com_supports, cfg.com_end_weight)
+
+    def extend_com_plan(self, t: float) -> None:
+        """While recovering, re-solve the CoM plan from itself before its horizon runs out: a
+        plan that has not joined placo's would otherwise hand over with a jump."""
+        plan = self.com_plan
+        if plan is None or plan.t_end - t > self.step_period or not self.recovering(t):
+            return
+        with contextlib.suppress(RuntimeError):  # infeasible: keep the plan it has
+            self.com_plan = self._com_plan(t, plan.pos(t), plan.vel(t), plan.acc(t))
+
+    def _own(self, t: float) -> bool:
+        return self.com_plan is not None and self.com_plan.covers(t)
+
+    def recovering(self, t: float) -> bool:
+        """Whether the CoM reference is a plan from a measured state that has not yet joined
+        placo's (a push is being recovered)."""
+        if not self._own(t):
+            return False
+        traj, plan = self.trajectory, self.com_plan
+        dp = np.linalg.norm(plan.pos(t) - np.asarray(traj.get_p_world_CoM(t))[:2])
+        dv = np.linalg.norm(plan.vel(t) - np.asarray(traj.get_v_world_CoM(t))[:2])
+        return dp + dv / self.omega > self.cfg.com_join_tolerance
+
+    def com_acc(self, t: float) -> np.ndarray:
+        if self._own(t):
+            return self.com_plan.acc(t)
+        return np.asarray(self.trajectory.get_a_world_CoM(t))[:2]
+
+    def dcm(self, t: float) -> np.ndarray:
+        """Planned DCM (world xy)."""
+        if self._own(t):
+            return self.com_plan.dcm(t)
+        return np.asarray(self.trajectory.get_p_world_DCM(t, self.omega))
+
+    def zmp(self, t: float) -> np.ndarray:
+        """Planned ZMP (world xy)."""
+        if self._own(t):
+            return self.com_plan.zmp(t)
+        return np.asarray(self.trajectory.get_p_world_ZMP(t, self.omega))
 
     def next_landing_time(self, t: float) -> float:
         return float(self.trajectory.get_part_t_end(t))

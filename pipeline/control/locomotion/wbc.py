@@ -97,10 +97,11 @@ class WholeBodySolver:
             task.position().dtarget_world = velocities[side]
             self.contacts[side].active = bool(support[side])
 
-    def set_com(self, pos: np.ndarray, vel: np.ndarray) -> None:
-        """Horizontal CoM target (the z components are masked out)."""
+    def set_com(self, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray) -> None:
+        """Horizontal CoM target and feed-forward acceleration (the z components are masked out)."""
         self.com.target_world = pos
         self.com.dtarget_world = vel
+        self.com.ddtarget_world = acc
 
     def set_pelvis(self, yaw: float, height: float, pitch: float = 0.0) -> None:
         """Pelvis heading, height and forward pitch (positive: the trunk leans forward)."""

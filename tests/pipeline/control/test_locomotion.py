@@ -177,3 +177,21 @@ def test_side_push_while_walking_adapts_the_footsteps(setup):
 
     _run(setup, 3.0, lambda t: (0.25, 0.0, 0.0, WALK_HEIGHT), push=push)
     assert ctl.status.push_adaptations > 0
+
+
+def test_side_push_while_walking_is_recovered(setup):
+    """A 40 N, 0.2 s side push in single support (the benchmark's push_walk push): the footsteps
+    move with the DCM error, the CoM is replanned from the measured state, and the walk goes on
+    and stops standing. Without the measured-state replan (placo replans from its planned CoM)
+    the robot falls within about a second of this push."""
+    env, ctl = _reset(setup)
+
+    def push(t):
+        return (-3.0, -40.0, 0.0) if 2.2 <= t < 2.4 else (0.0, 0.0, 0.0)
+
+    _run(setup, 6.5, lambda t: (0.25, 0.0, 0.0, WALK_HEIGHT) if t < 4.5 else (0.0, 0.0, 0.0, WALK_HEIGHT), push=push)
+    st = ctl.status
+    assert not st.fell, st.fall_reason
+    assert st.push_adaptations > 0
+    assert st.mode == "standing"
+    assert float(env.data.qpos[2]) > 0.7

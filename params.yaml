@@ -575,6 +575,7 @@ control:
       body_links: (pelvis|torso_link|.*_(hip_roll|hip_yaw|knee)_link)
       margin: 0.01
       trigger: 0.05
+    balance_joints: .*_(hip|knee|ankle)_.*
     regularization: 0.0001
     joint_sets:
     - name: arm

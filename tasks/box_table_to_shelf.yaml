@@ -134,11 +134,13 @@ demo:
     # one. A slower turn (0.35 rad/s, not 0.5) overshoots the heading less while settling.
     - {label: carry, walk_to: {object: shelf, pos: [0.45, 0.075], yaw_deg: -180.0, max_speed: [0.3, 0.15, 0.35]}}
     # Palms (3 cm nearer than the box centre) 0.11 m behind the board's front edge: the box
-    # centre ends 0.11 m in, its footprint on the board. They aim 2 cm below resting on the
-    # placed box's top, pressing the hanging (tilted) box flat onto the board; the box stops
-    # them up to 6 cm from that aim (the press depth plus the box's tilt in the grip).
-    - {label: place, reach: {object: shelf, palms: {left_palm: [0.07, -0.08, 0.725], right_palm: [0.07, 0.08, 0.725]},
-                             tolerance: 0.06}}
+    # centre ends 0.11 m in, its footprint on the board. They aim 5 mm above touching the top
+    # of the box resting flat (0.755 m): the box hangs tilted in the grip (z axis cos 0.97), so
+    # its low edge meets the board first and stops them 2-3.5 cm from that aim. Released, it
+    # drops flat and the palms, following it to their aim, come off its top. (Aimed 2 cm below,
+    # they pressed it on, stayed on its top after the release and slid over it in the retreat.)
+    - {label: place, reach: {object: shelf, palms: {left_palm: [0.07, -0.08, 0.76], right_palm: [0.07, 0.08, 0.76]},
+                             tolerance: 0.05}}
     - {label: release, grasp: {left: 0.0, right: 0.0}}
     # Back toward the robot and up, between the boards: the forearms clear the box's near edge.
     - {label: retreat, reach: {object: shelf, palms: {left_palm: [0.20, -0.10, 0.80], right_palm: [0.20, 0.10, 0.80]},

@@ -20,6 +20,10 @@ self_collision:
   body_links: '(pelvis|torso_link|.*_(hip_roll|hip_yaw|knee)_link)'
   margin: 0.01
   trigger: 0.05
+# The legs follow every solution as the standing controller moves them (pelvis at its height
+# and orientation, CoM over the feet): in the arm and arm_torso sets too, where they are not
+# chosen motions but that controller's balance.
+balance_joints: '.*_(hip|knee|ankle)_.*'
 regularization: 1.0e-4
 # HumanoidMimicGen's escalating free-joint sets; the first that reaches every target wins.
 joint_sets:

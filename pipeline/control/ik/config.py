@@ -52,6 +52,9 @@ class IKConfig:
     # commands at a given pelvis height, which whole-body solutions hold (hard).
     hip_hinge: HipHingeConfig = MISSING
     self_collision: SelfCollisionConfig = MISSING
+    # regular expression: the joints the lower-body controller moves to keep the CoM over the
+    # feet; sets without the floating base let them follow (pelvis height and orientation held)
+    balance_joints: str = MISSING
     regularization: float = MISSING
     joint_sets: list[JointSet] = MISSING
     # Weighted joint displacement from the starting configuration (posture tasks).

@@ -1,10 +1,13 @@
 """Whole-body IK with placo on the simulated G1 MJCF, with HumanoidMimicGen's escalating
 free-joint sets (arm -> arm + torso -> arm + legs -> full body).
 
-Feet stay where they are (hard frame tasks), the CoM stays inside their support polygon, the
-trunk is kept upright (soft), palms reach position (+ optional orientation) targets, joint
-limits hold, and weighted posture tasks keep the joint displacement from the starting
-configuration small. The first joint set that reaches every target wins and is reported.
+Solutions are postures the standing controller that executes them ends up in: feet where they
+are (hard frame tasks), the pelvis at the feet's heading with the hip hinge's pitch and the CoM
+over the feet's midpoint (hard), the legs following that balance in every set (in the arm and
+arm + torso sets at the current pelvis height). Palms reach position (+ optional orientation)
+targets, joint limits hold, and weighted posture tasks keep the chosen joints' displacement
+from the starting configuration small. The first joint set that reaches every target wins and
+is reported.
 """
 
 from __future__ import annotations
@@ -69,6 +72,7 @@ class WholeBodyIK:
         self._model = scene.model
         self._data = mujoco.MjData(scene.model)
         self._robot_bodies = {int(b) for b in scene.robot.body_ids}
+        self._balance_joints = {n for n in self.names if re.fullmatch(cfg.balance_joints, n)}
         self._load_collision_pairs()
 
     def _load_collision_pairs(self) -> None:
@@ -133,25 +137,30 @@ class WholeBodyIK:
         solver = placo.KinematicsSolver(robot)
         solver.enable_joint_limits(True)
         solver.enable_velocity_limits(False)
-        solver.mask_fbase(not joint_set.floating_base)
         free = self._free(joint_set)
+        # The standing controller executing the result balances whatever the upper body does:
+        # with the legs "fixed" it still shifts the pelvis horizontally (at the commanded height
+        # and orientation) to keep the CoM over the feet, so an arm or arm + torso solution that
+        # leans the waist or holds a load out ends with the palms elsewhere (4-5 cm short in a
+        # shelf place) unless the legs follow here as they will there. Their motion is that
+        # controller's, not the set's: no posture cost, and the pelvis height stays where it is.
+        followers = set() if joint_set.floating_base else self._balance_joints - free
+        solver.mask_fbase(False)
         for name in self.names:
-            if name not in free:
+            if name not in free and name not in followers:
                 solver.mask_dof(name)
-        if joint_set.floating_base:
-            for foot in FEET:
-                solver.add_frame_task(foot, robot.get_T_world_frame(foot)).configure(foot, "hard", 1.0, 1.0)
-            # What the lower-body controller executing the result holds while standing: the
-            # pelvis at the feet's heading, level down to the hip hinge's height and pitched
-            # forward below it, and the CoM over the feet's midpoint (hard:
-            # a solution that differs is not the posture the robot ends up in).
-            feet = [robot.get_T_world_frame(f) for f in FEET]
-            heading = _mean_yaw(feet)
-            level = solver.add_orientation_task("pelvis", heading)
-            level.configure("pelvis_level", "hard")
-            com = solver.add_com_task(np.mean([T[:3, 3] for T in feet], axis=0))
-            com.mask.set_axises("xy")
-            com.configure("com_centre", "hard")
+        for foot in FEET:
+            solver.add_frame_task(foot, robot.get_T_world_frame(foot)).configure(foot, "hard", 1.0, 1.0)
+        # What that controller holds while standing: the pelvis at the feet's heading, level
+        # down to the hip hinge's height and pitched forward below it, and the CoM over the
+        # feet's midpoint (hard: a solution that differs is not the posture the robot ends up in).
+        feet = [robot.get_T_world_frame(f) for f in FEET]
+        heading = _mean_yaw(feet)
+        level = solver.add_orientation_task("pelvis", heading)
+        level.configure("pelvis_level", "hard")
+        com = solver.add_com_task(np.mean([T[:3, 3] for T in feet], axis=0))
+        com.mask.set_axises("xy")
+        com.configure("com_centre", "hard")
         if avoid_self:
             avoid = solver.add_avoid_self_collisions_constraint()
             avoid.self_collisions_margin = cfg.self_collision.margin
@@ -160,7 +169,11 @@ class WholeBodyIK:
             trunk = solver.add_orientation_task("trunk", np.eye(3))
             trunk.configure("trunk", "soft", cfg.trunk_weight)
         moving = []
-        if joint_set.floating_base and pelvis_height is not None:
+        if not joint_set.floating_base:  # the height the controller is commanded now
+            hold = solver.add_position_task("pelvis", robot.get_T_world_frame("pelvis")[:3, 3].copy())
+            hold.mask.set_axises("z")
+            hold.configure("pelvis_height", "hard")
+        elif pelvis_height is not None:
             # Ramped with the palm targets: one hard jump to the bound, together with the
             # other hard tasks, leaves the joint limits no feasible step.
             start = robot.get_T_world_frame("pelvis")[:3, 3].copy()
@@ -193,11 +206,10 @@ class WholeBodyIK:
             s = min(1.0, (k + 1) / ramp)
             for task, start, goal in moving:
                 task.target_world = start + s * (goal - start)
-            if joint_set.floating_base:
-                # the controller pitches the pelvis forward as it goes down (stand.hip_hinge):
-                # the target follows this solution's pelvis height
-                z = float(robot.get_T_world_frame("pelvis")[2, 3])
-                level.R_world_frame = heading @ _pitch(cfg.hip_hinge.pitch(z))
+            # the controller pitches the pelvis forward as it goes down (stand.hip_hinge): the
+            # target follows this solution's pelvis height
+            z = float(robot.get_T_world_frame("pelvis")[2, 3])
+            level.R_world_frame = heading @ _pitch(cfg.hip_hinge.pitch(z))
             solver.solve(True)
             robot.update_kinematics()
         pos_err, rot_err = {}, {}

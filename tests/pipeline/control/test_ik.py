@@ -34,7 +34,7 @@ def _fk_palms(scene, qpos, changes: dict[str, float]):
     return data
 
 
-def test_arm_reachable_target_uses_the_arm_only(setup):
+def test_arm_reachable_target_uses_the_arm_with_the_legs_balancing(setup):
     cfg, scene, env, ik = setup
     q0 = env.data.qpos.copy()
     rng = np.random.default_rng(0)
@@ -51,10 +51,18 @@ def test_arm_reachable_target_uses_the_arm_only(setup):
         assert result.success, result.reason
         assert result.joint_set == "arm"
         assert result.position_errors["right_palm"] <= cfg.control.ik.position_tolerance
-        untouched = [
-            a for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True) if not n.startswith("right_")
-        ]
-        assert np.allclose(result.qpos[untouched], q0[untouched])
+        # the waist stays; the legs only balance as the standing controller does: pelvis height
+        # held, pelvis level, CoM over the feet's midpoint (the other arm may share that)
+        waist = [a for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True) if n.startswith("waist")]
+        assert np.allclose(result.qpos[waist], q0[waist])
+        assert _pelvis_z(scene, result.qpos) == pytest.approx(_pelvis_z(scene, q0), abs=1e-4)
+        solved = _fk_palms(scene, result.qpos, {})
+        mujoco.mj_comPos(scene.model, solved)
+        assert solved.xmat[scene.robot.base_body].reshape(3, 3)[2, 2] > np.cos(np.radians(0.5))
+        feet = np.mean([_site(scene.model, solved, f)[:2] for f in ("left_foot", "right_foot")], axis=0)
+        assert np.linalg.norm(solved.subtree_com[scene.robot.base_body][:2] - feet) < 2e-3
+        for foot in ("left_foot", "right_foot"):
+            assert np.allclose(_site(scene.model, solved, foot), _site(scene.model, env.data, foot), atol=2e-3)
 
 
 def test_higher_target_escalates_and_keeps_feet_and_com(setup):

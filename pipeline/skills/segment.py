@@ -12,7 +12,8 @@ A skill whose reference object the hands never touch (a place on a table or shel
 into a target zone) continues the previous skill on its end-effectors with the object those
 hands hold (HumanoidMimicGen's pick -> place). When the robot walks while holding it (a carry,
 a push), the walk is locomotion between the two skills: the previous skill ends when the walk
-starts and the transfer starts when the walk ends; without a walk the previous skill ends at
+starts and the transfer starts when the walk ends (at the first hand motion toward the place
+after it; into a zone, where the pelvis came to rest); without a walk the previous skill ends at
 its object's lift-off. The transfer's contact onset is the held object reaching the reference
 object (for a reference without collision geometry, a zone: the transfer's start), and its
 release is the hands letting go of the held object.
@@ -104,6 +105,14 @@ def _motion_start(speed: np.ndarray, i: int, lo: int, floor: float, blocked: np.
     while can_step(j) and speed[j - 1] < speed[j]:
         j -= 1
     return j + 1 if j < i else i
+
+
+def _rest_start(speed: np.ndarray, i: int, hi: int, floor: float) -> int:
+    """Forward from ``i`` (the last frame above a detection threshold) to the first frame of
+    rest: through frames faster than ``floor``, then on while the speed keeps falling."""
+    while i < hi and (speed[i + 1] > floor or speed[i + 1] < speed[i]):
+        i += 1
+    return i
 
 
 def apply_overrides(segments: list[Segment], overrides: dict, where: str) -> None:
@@ -238,7 +247,8 @@ def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams, w
         # back to where the pelvis set off (the weight shift before the first step)
         first = _motion_start(base, walk[0], held.contact_onset + 1, 0.25 * p.walk_speed)
         held.release = held.end = max(held.contact_onset, first - 1)
-        start = min(walk[1] + 1, release)
+        # where the pelvis came to rest (it decelerates below walk_speed before it stops)
+        start = min(_rest_start(base, walk[1], release, 0.25 * p.walk_speed), release)
         # The place starts when a hand sets off after the walk (it may first stand and settle).
         stop = onset if onset is not None else release
         moves = []
@@ -249,7 +259,9 @@ def _transfer(tl: Timeline, skill: SkillSpec, held: Segment, p: SegmentParams, w
             if dist is None
             else np.concatenate([dist[p.closing_window :], np.full(p.closing_window, dist[-1])]) < dist - PLACE_CLOSING
         )
-        for e in skill.end_effectors:
+        # Into a zone (no geometry) there is no place motion: what the hands do after the walk
+        # is letting go, part of the release.
+        for e in skill.end_effectors if dist is not None else ():
             speed = _hand_speed(tl, e, dt)
             first = _first_move((speed >= p.rest_speed)[start : stop + 1] & toward[start : stop + 1], p.min_rest)
             if first is not None:

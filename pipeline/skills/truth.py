@@ -128,8 +128,13 @@ def expected_boundaries(
                 # the place starts with the first hand motion after the walk; with none
                 # before the release (a push), where the walk stopped (its settling excluded)
                 end = walks[-1]["end_frame"]
+                # (before the hands let go: a reach after the grasp is released is the retreat)
+                let_go = min((p["start_frame"] for p in phases if p["kind"] == "grasp" and p["start_frame"] > end),
+                             default=release + 1)  # fmt: skip
                 motion_steps = [
-                    p for p in phases if p["kind"] in ("reach", "move") and end < p["start_frame"] <= release
+                    p
+                    for p in phases
+                    if p["kind"] in ("reach", "move") and end < p["start_frame"] <= min(release, let_go)
                 ]
                 start = motion_steps[0]["start_frame"] if motion_steps else end + 1 - settle_frames
             else:

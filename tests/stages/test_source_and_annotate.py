@@ -11,6 +11,7 @@ import pytest
 
 from pipeline.artifacts.mcap_episode import read_episode
 from pipeline.artifacts.paths import ArtifactPaths
+from pipeline.control.action import UPPER_BODY_JOINTS
 from pipeline.control.ik.solver import PalmTarget, WholeBodyIK
 from pipeline.sim.env import SimEnv
 from pipeline.skills.dag import SkillGraphError
@@ -33,7 +34,7 @@ def lift_motion(scene, ik) -> Motion:
     box = scene.entities["box"]
     box0 = home[box.free_qpos_adr : box.free_qpos_adr + 3].copy()
     stance = home.copy()
-    stance[r.base_qpos_adr] = box0[0] - 0.56  # hanging hands stay clear of the box
+    stance[r.base_qpos_adr] = box0[0] - 0.40  # within reach of the balanced IK
     side = np.array([0.0, 0.18, 0.0])
 
     def grasp(q, dz, gap):
@@ -46,6 +47,11 @@ def lift_motion(scene, ik) -> Motion:
         return sol.qpos
 
     pre = grasp(stance, 0.0, 0.08)
+    # The glide ends in the reach's balance (the pelvis shifted back over the feet) with the
+    # arms still hanging: during the reach only the arms move, as the labels say.
+    upper = [r.qpos_adr[r.joint_names.index(j)] for j in UPPER_BODY_JOINTS]
+    stance = pre.copy()
+    stance[upper] = home[upper]
     touch = grasp(pre, 0.0, 0.0)
     lifted = grasp(touch, 0.15, 0.0)
     let_go = grasp(lifted, 0.15, 0.08)

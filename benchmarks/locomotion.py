@@ -6,7 +6,8 @@ time and direction. A fall is any robot body but the feet touching the floor, or
 below 0.3 m. The controlled real-time factor is compared with raw ``mj_step`` replaying the same
 controls on the same model in the same run. Writes benchmarks/results/locomotion.json.
 
-    python benchmarks/locomotion.py [--seeds 20] [--scripts walk_0.25,turn_90] [--control-hz 250] [KEY=VALUE ...]
+    python benchmarks/locomotion.py [--seeds 20] [--first-seed 0] [--scripts walk_0.25,turn_90] [--control-hz 250]
+        [KEY=VALUE ...]
 """
 
 from __future__ import annotations
@@ -239,7 +240,7 @@ def raw_rtf(env: SimEnv, ctrls: list[np.ndarray], initial_qpos: np.ndarray, n_su
     return best / hz
 
 
-def summarize(script: Script, episodes: list[Episode]) -> dict:
+def summarize(script: Script, episodes: list[Episode], first_seed: int = 0) -> dict:
     ok = [e for e in episodes if e.success]
     walked = [e for e in episodes if e.travelled > 0.05]
     per_m = [e.pos_err / e.travelled for e in walked]
@@ -251,7 +252,7 @@ def summarize(script: Script, episodes: list[Episode]) -> dict:
         "drift_m": None if walked else float(np.mean([e.pos_err for e in episodes])),
         "yaw_err_deg_mean_abs": float(np.mean([abs(e.yaw_err_deg) for e in episodes])),
         "min_pelvis_height": float(np.min([e.min_pelvis for e in episodes])),
-        "failures": {str(i): e.fall_reason for i, e in enumerate(episodes) if not e.success},
+        "failures": {str(first_seed + i): e.fall_reason for i, e in enumerate(episodes) if not e.success},
         "controlled_rtf": sum(e.sim_s for e in episodes) / sum(e.wall_s for e in episodes),
     }
 
@@ -259,6 +260,7 @@ def summarize(script: Script, episodes: list[Episode]) -> dict:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--first-seed", type=int, default=0, help="seeds first-seed .. first-seed + seeds - 1")
     parser.add_argument("--scripts", default=",".join(s.name for s in SCRIPTS))
     parser.add_argument("--control-hz", type=int, default=None, help="default: conf/sim control_hz")
     parser.add_argument("--out", default=str(ROOT / "benchmarks/results/locomotion.json"))
@@ -283,13 +285,13 @@ def main() -> int:
             )
         env, ctl = setups[script.scene]
         episodes = []
-        for seed in range(args.seeds):
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
             log = [] if raw is None and script.scene == "floor" else None
             episodes.append(run_episode(cfg, env, ctl, script, seed, log))
             if log is not None:
                 n_sub = max(1, round(cfg.sim.physics_hz * ctl.dt))
                 raw = raw_rtf(env, log, env.initial_qpos, n_sub, cfg.sim.physics_hz)
-        results[script.name] = summarize(script, episodes)
+        results[script.name] = summarize(script, episodes, args.first_seed)
         all_eps += episodes
         print(f"{script.name}: {json.dumps(results[script.name])}", flush=True)
     sim_s = sum(e.sim_s for e in all_eps)
@@ -307,6 +309,7 @@ def main() -> int:
         "solve_hz": ctl_hz / next(iter(setups.values()))[1].every,
         "physics_hz": cfg.sim.physics_hz,
         "seeds": args.seeds,
+        "first_seed": args.first_seed,
         "randomization": {"joint_noise_rad": JOINT_NOISE, "speed": 0.2, "friction": 0.2, "push": PUSH},
     }
     write_result(args.out, out)

@@ -50,10 +50,12 @@ push_recovery:
   gain: 1.0
   deadband: 0.04
   step_deadband: 0.02
-  max_offset: [0.12, 0.10]
+  max_offset: [0.12, 0.20]  # lateral 0.10: a side push toward the stance foot was not captured
   min_feet_width: 0.16
   max_feet_width: 0.45
   min_time_left: 0.05
+  return_gain: 0.5  # the push shifts walked back per step; without it push_walk drifted 9 cm/m
+  return_step: [0.04, 0.04]
 fall:
   min_pelvis_height: 0.3
   foot_bodies: [left_ankle_roll_link, right_ankle_roll_link]

@@ -7,9 +7,10 @@ reach with the CoP inside the stance foot and the DCM error grows step after ste
 solves the same LIPM problem as placo's ``plan_com`` (jerk-controlled LIPM per support, ZMP in
 the support polygon, ZMP pulled to the support centre) with the initial state given by the
 caller (the measured CoM), over the first ``n_supports`` supports only, and ends it softly
-on the placo trajectory that was planned over the same supports (the CoP stays in the feet,
-so a push the footsteps did not absorb remains in the plan rather than in an unreachable CoP). It is cheap (a few LIPM
-timesteps: ~0.5 ms) and its CoM reference joins the placo one at the horizon.
+on the walk it returns to (the placo trajectory planned over the same supports, or after a
+footstep correction the plan from before it moved by the correction; the CoP stays in the feet,
+so a push the footsteps did not absorb remains in the plan rather than in an unreachable CoP).
+It is cheap (a few LIPM timesteps: ~0.5 ms) and its CoM reference joins that walk at the horizon.
 """
 
 from __future__ import annotations
@@ -30,9 +31,10 @@ class CoMPlan:
         pos, vel, acc: initial horizontal CoM state (world, m, m/s, m/s^2).
         n_supports: supports covered (the rest of the walk follows ``traj``).
         end_weight: weight of the soft end-state constraint (ZMP tracking weighs 1).
+        target: time -> (position, velocity, acceleration) the plan ends on; default ``traj``'s CoM.
     """
 
-    def __init__(self, wpg, params, traj, t, pos, vel, acc, n_supports: int, end_weight: float):
+    def __init__(self, wpg, params, traj, t, pos, vel, acc, n_supports: int, end_weight: float, target=None):
         import placo
 
         self.omega = float(np.sqrt(9.81 / params.walk_com_height))
@@ -66,8 +68,11 @@ class CoMPlan:
         self.t_end = start
         last = lipms[-1]
         n = last.timesteps
-        # join the placo plan (position, velocity, acceleration) where the horizon ends
-        targets = (traj.get_p_world_CoM(start), traj.get_v_world_CoM(start), traj.get_a_world_CoM(start))
+        # join the walk it returns to (position, velocity, acceleration) where the horizon ends
+        if target is None:
+            targets = (traj.get_p_world_CoM(start), traj.get_v_world_CoM(start), traj.get_a_world_CoM(start))
+        else:
+            targets = target(start)
         for expr, target in zip((last.pos(n), last.vel(n), last.acc(n)), targets, strict=True):
             problem.add_constraint(expr == np.asarray(target)[:2]).configure("soft", end_weight)
         problem.solve()  # raises when infeasible: the caller keeps placo's plan

@@ -106,6 +106,8 @@ class PushRecoveryConfig:
     min_feet_width: float = MISSING  # m, the landing foot never comes laterally closer
     max_feet_width: float = MISSING  # m, nor farther (leg reach)
     min_time_left: float = MISSING  # s, no footstep change this close to touchdown
+    return_gain: float = MISSING  # share of the walk's push shift walked back per step
+    return_step: list[float] = MISSING  # m, [forward, lateral] bound on that per step
 
 
 @dataclass

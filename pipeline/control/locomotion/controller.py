@@ -95,9 +95,12 @@ class LocomotionController:
         self._upper = np.zeros(len(UPPER_BODY_JOINTS))
         self._stand: GaitSample | None = None
         self._com, self._com_vel = np.zeros(3), np.zeros(3)
-        # push recovery: the single support being corrected, placo's plan when it began, and
-        # the footstep offset (stance frame) already applied in it
+        # push recovery: the single support being corrected, the reference DCM frozen when it
+        # began, the footstep offset (stance frame) applied in it and the one waiting for a
+        # replan; the sum of all offsets (world: the walk's shift off its line) and the support
+        # that last walked some of it back
         self._phase, self._reference, self._compensated = None, None, np.zeros(2)
+        self._pending, self._drift, self._returned = np.zeros(2), np.zeros(2), None
         import placo
 
         self._left = placo.HumanoidRobot_Side.left
@@ -117,6 +120,7 @@ class LocomotionController:
         self._vel = np.zeros(3)
         self._upper = np.array([self.robot.get_joint(n) for n in UPPER_BODY_JOINTS])
         self._phase, self._reference, self._compensated = None, None, np.zeros(2)
+        self._pending, self._drift, self._returned = np.zeros(2), np.zeros(2), None
 
     def step(self, env, command: np.ndarray, upper_body_targets: np.ndarray) -> np.ndarray:
         """Torques for ``scene.robot.motor_ids`` for the next control period.
@@ -230,10 +234,21 @@ class LocomotionController:
         gait, t = self.gait, self._t
         gait.command(step, stop=not wanted)
         offset = self._push_offset(t)
+        returning = offset is None
+        if returning:
+            offset = self._line_return(t)
         # after a push the walk is replanned from the measured CoM state, not the planned one
-        com_state = None if offset is None else (self._com, self._com_vel)
+        com_state = None if returning else (self._com, self._com_vel)
         if gait.update(t, offset, com_state):
-            self.status.push_adaptations += offset is not None
+            if offset is not None:
+                self._drift = self._drift + offset
+            if returning and offset is not None:
+                # the plan moved on purpose: the rest of this support is measured against it
+                self._reference, self._returned = gait.dcm_reference(t), self._phase
+            elif offset is not None:
+                # only a correction that was planned counts as applied (replans are rate-limited)
+                self._compensated = self._pending
+                self.status.push_adaptations += 1
         else:
             gait.extend_com_plan(t)
         if gait.finished(t):
@@ -244,17 +259,18 @@ class LocomotionController:
             self.status.mode = STANDING
 
     def _push_offset(self, t: float):
-        """Landing-footstep offset that captures the measured DCM, or ``None`` when none is needed.
+        """Landing-footstep offset (world xy) that captures the measured DCM, or ``None`` when none is needed.
 
         The DCM ``xi = c + c'/w`` obeys ``xi' = w (xi - zmp)``: with the planned ZMP its error to
         the planned DCM grows as ``e_T = (xi - xi_ref) e^(w tau)`` until touchdown (``tau`` the time
         left in this single support). Moving the landing footstep (and the walk after it) by
         ``e_T`` puts the measured DCM where the shifted plan expects it relative to the new
-        support. ``xi_ref`` is placo's plan as it was when this single support began: placo plans
-        from its own (undisturbed) CoM state, so its DCM stays consistent with the footsteps,
-        and freezing it for the support keeps the correction from chasing replans that move with
-        the footsteps; repeated corrections only add what is new. What a bounded step could not
-        absorb is measured against the next support's plan and corrected by the next step.
+        support. ``xi_ref`` is frozen when this single support begins (replans move with the
+        footsteps and would be chased; repeated corrections only add what is new), and it is
+        the walk on the corrected footsteps: the placo plan from before the first correction,
+        moved by the corrections since (``GaitPlanner.anchor``). placo's own replans start from
+        its unpushed CoM and join the corrected footsteps only over several steps; measured
+        against them, a correction still being joined was counted again at the next step.
         """
         pr, gait = self.cfg.push_recovery, self.gait
         traj = gait.trajectory
@@ -268,8 +284,8 @@ class LocomotionController:
         # by its side and its end instead
         phase = (stance, round(t_end, 3))
         if phase != self._phase:
-            self._phase, self._reference, self._compensated = phase, traj, np.zeros(2)
-        error = self._com[:2] + self._com_vel[:2] / w - np.asarray(self._reference.get_p_world_DCM(t, w))
+            self._phase, self._reference, self._compensated = phase, gait.anchored_dcm(t), np.zeros(2)
+        error = self._com[:2] + self._com_vel[:2] / w - self._reference(t)
         if tau < pr.min_time_left or (not np.any(self._compensated) and np.linalg.norm(error) < pr.deadband):
             return None
         T_stance = traj.get_T_world_left(t) if stance == "left" else traj.get_T_world_right(t)
@@ -279,15 +295,44 @@ class LocomotionController:
         R = np.array([[c, s], [-s, c]])  # world -> stance frame
         # bound the total offset of this support in the stance foot's frame (forward, lateral)
         bound = np.asarray(pr.max_offset)
-        local = np.clip(pr.gain * (R @ error) * np.exp(w * tau), -bound, bound) - self._compensated
-        # the landing foot stays on its own side of the stance foot (no crossing), within reach
-        land = R @ (np.asarray(T_land)[:2, 3] - np.asarray(T_stance)[:2, 3])
+        total = np.clip(pr.gain * (R @ error) * np.exp(w * tau), -bound, bound)
+        # the landing foot stays on its own side of the stance foot (no crossing), within reach;
+        # ``land`` is where it was before this support's corrections
+        land = R @ (np.asarray(T_land)[:2, 3] - np.asarray(T_stance)[:2, 3]) - self._compensated
         side = 1.0 if stance == "right" else -1.0  # the landing foot is +y of a right stance
-        lateral = float(np.clip(side * (land[1] + local[1]), pr.min_feet_width, pr.max_feet_width))
-        local[1] = side * lateral - land[1]
+        lateral = float(np.clip(side * (land[1] + total[1]), pr.min_feet_width, pr.max_feet_width))
+        total[1] = side * lateral - land[1]
+        local = total - self._compensated
         if np.linalg.norm(local) < pr.step_deadband:
             return None
-        self._compensated = self._compensated + local
+        self._pending = total
+        return R.T @ local
+
+    def _line_return(self, t: float):
+        """Footstep offset (world xy) that walks a part of the push corrections back, at most
+        once per single support, in one without a push correction and with the CoM plan back
+        on the walk it returns to: the corrections shift the whole walk, and without this it
+        continues on the shifted line."""
+        pr, gait = self.cfg.push_recovery, self.gait
+        traj = gait.trajectory
+        if (
+            not pr.enabled
+            or gait.stopping
+            or self._phase is None
+            or self._returned == self._phase
+            or np.any(self._compensated)
+            or traj.support_is_both(t)
+            or float(traj.get_part_t_end(t)) - t < pr.min_time_left
+            or not gait.settled(t)
+            or np.linalg.norm(self._drift) < pr.step_deadband
+        ):
+            return None
+        stance = self._phase[0]
+        T_stance = traj.get_T_world_left(t) if stance == "left" else traj.get_T_world_right(t)
+        yaw = _yaw(T_stance)
+        c, s = np.cos(yaw), np.sin(yaw)
+        R = np.array([[c, s], [-s, c]])  # world -> stance frame
+        local = np.clip(-pr.return_gain * (R @ self._drift), -np.asarray(pr.return_step), np.asarray(pr.return_step))
         return R.T @ local
 
     def _stand_here(self) -> None:

@@ -83,6 +83,10 @@ class GaitPlanner:
         self.replans = 0
         # CoM reference re-solved from a given (measured) state; None: placo's CoM plan
         self.com_plan: CoMPlan | None = None
+        # (placo trajectory planned before the push corrections, their sum (world xy)): that
+        # plan moved by the corrections is the walk on the corrected footsteps, which placo's
+        # own replans (from its unpushed CoM) only join over several steps; None: placo's plan
+        self.anchor = None
 
     @property
     def active(self) -> bool:
@@ -101,6 +105,7 @@ class GaitPlanner:
         supports = placo.FootstepsPlanner.make_supports(steps, t, True, self.params.has_double_support(), True)
         self.trajectory = self.wpg.plan(supports, np.asarray(com, dtype=float), t)
         self.com_plan = None
+        self.anchor = None
         self._last_replan, self._planned_for = t, (tuple(self.step), False)
         self.replans += 1
 
@@ -156,6 +161,11 @@ class GaitPlanner:
             # supports (and the CoM plan made for them) stay
             self._last_replan = t
             return False
+        if dcm_offset is not None:
+            anchor, shift = self.anchor or (traj, np.zeros(2))
+            self.anchor = (anchor, shift + np.asarray(dcm_offset, dtype=float))
+        elif not same:
+            self.anchor = None  # a new command: placo's plan is the walk wanted
         self.com_plan = None
         if seed is not None and self.cfg.com_supports > 0:
             with contextlib.suppress(RuntimeError):  # infeasible from this state: placo's CoM plan
@@ -201,7 +211,9 @@ class GaitPlanner:
 
     def _com_plan(self, t, pos, vel, acc) -> CoMPlan:
         cfg = self.cfg
-        return CoMPlan(self.wpg, self.params, self.trajectory, t, pos, vel, acc, cfg.com_supports, cfg.com_end_weight)
+        return CoMPlan(
+            self.wpg, self.params, self.trajectory, t, pos, vel, acc, cfg.com_supports, cfg.com_end_weight, self.target
+        )
 
     def extend_com_plan(self, t: float) -> None:
         """While recovering, re-solve the CoM plan from itself before its horizon runs out: a
@@ -211,6 +223,38 @@ class GaitPlanner:
             return
         with contextlib.suppress(RuntimeError):  # infeasible: keep the plan it has
             self.com_plan = self._com_plan(t, plan.pos(t), plan.vel(t), plan.acc(t))
+
+    def rebase(self, t: float) -> None:
+        """Drop the anchor once placo's plan has joined it, or before the stop that ends the
+        anchor's own horizon comes within reach of the CoM plan (its horizon plus two steps)."""
+        if self.anchor is None:
+            return
+        anchor, shift = self.anchor
+        if anchor.t_end - t < (self.cfg.com_supports // 2 + 2) * self.step_period:
+            self.anchor = None
+            return
+        traj, w = self.trajectory, self.omega
+        apart = np.asarray(traj.get_p_world_DCM(t, w)) - np.asarray(anchor.get_p_world_DCM(t, w)) - shift
+        if np.linalg.norm(apart) < self.cfg.com_join_tolerance:
+            self.anchor = None
+
+    def anchored_dcm(self, t: float):
+        """The DCM of the walk on the corrected footsteps as a function of time, frozen now (the
+        anchor dropped first if placo's plan has joined it)."""
+        self.rebase(t)
+        traj, shift = (self.trajectory, np.zeros(2)) if self.anchor is None else self.anchor
+        w = self.omega
+        return lambda s: np.asarray(traj.get_p_world_DCM(s, w)) + shift
+
+    def target(self, t: float):
+        """Planned CoM state (xy position, velocity, acceleration) the walk returns to at ``t``:
+        the anchor moved by the corrections, or placo's plan."""
+        traj, shift = (self.trajectory, np.zeros(2)) if self.anchor is None else self.anchor
+        return (
+            np.asarray(traj.get_p_world_CoM(t))[:2] + shift,
+            np.asarray(traj.get_v_world_CoM(t))[:2],
+            np.asarray(traj.get_a_world_CoM(t))[:2],
+        )
 
     def _own(self, t: float) -> bool:
         return self.com_plan is not None and self.com_plan.covers(t)
@@ -224,6 +268,27 @@ class GaitPlanner:
         dp = np.linalg.norm(plan.pos(t) - np.asarray(traj.get_p_world_CoM(t))[:2])
         dv = np.linalg.norm(plan.vel(t) - np.asarray(traj.get_v_world_CoM(t))[:2])
         return dp + dv / self.omega > self.cfg.com_join_tolerance
+
+    def dcm_reference(self, t: float):
+        """The DCM plan the CoM follows from ``t`` on, as a function of time: the plan from the
+        measured state while it covers, then placo's trajectory (as they are now)."""
+        traj, plan, w = self.trajectory, self.com_plan if self._own(t) else None, self.omega
+
+        def dcm(s: float) -> np.ndarray:
+            if plan is not None and plan.covers(s):
+                return plan.dcm(s)
+            return np.asarray(traj.get_p_world_DCM(s, w))
+
+        return dcm
+
+    def settled(self, t: float) -> bool:
+        """Whether the CoM reference is on the walk it returns to (no push being recovered)."""
+        if not self._own(t):
+            return self.anchor is None
+        pos, vel, _ = self.target(t)
+        plan = self.com_plan
+        dp = np.linalg.norm(plan.pos(t) - pos) + np.linalg.norm(plan.vel(t) - vel) / self.omega
+        return dp <= self.cfg.com_join_tolerance
 
     def com_acc(self, t: float) -> np.ndarray:
         if self._own(t):

@@ -160,6 +160,28 @@ def test_footstep_shift_moves_the_planned_footsteps(setup):
     gait.trajectory = None
 
 
+def test_push_correction_anchors_the_walk_on_the_corrected_footsteps(setup):
+    """After a footstep correction the push logic and the CoM plan return to the plan from
+    before it moved by the correction, not to placo's replan from its unpushed CoM."""
+    _, _, ctl, _ = setup
+    gait = ctl.gait
+    left, right = np.eye(4), np.eye(4)
+    left[1, 3], right[1, 3] = 0.12, -0.12
+    gait.start(0.0, left, right, np.array([0.0, 0.0, 0.66]), np.array([0.1, 0.0, 0.0]))
+    before = gait.trajectory
+    t, offset = 0.5, np.array([0.0, -0.05])
+    com = np.asarray(before.get_p_world_CoM(t))[:2]
+    assert gait.update(t, offset, (com, np.asarray(before.get_v_world_CoM(t))[:2]))
+    anchor, shift = gait.anchor
+    assert anchor is before and np.allclose(shift, offset)
+    s = t + 2 * gait.step_period
+    w = gait.omega
+    assert np.allclose(gait.anchored_dcm(t)(s), np.asarray(before.get_p_world_DCM(s, w)) + offset)
+    # placo's own replan lags the corrected walk there (the reason for the anchor)
+    assert np.linalg.norm(np.asarray(gait.trajectory.get_p_world_DCM(s, w)) - gait.anchored_dcm(t)(s)) > 0.005
+    gait.trajectory = None
+
+
 def test_torques_are_held_between_solves(setup):
     env, ctl = _reset(setup)
     assert ctl.every == round(1.0 / (ctl.dt * setup[0].control.locomotion.solve_hz))
@@ -183,8 +205,10 @@ def test_side_push_while_walking_is_recovered(setup):
     """A 40 N, 0.2 s side push in single support (the benchmark's push_walk push): the footsteps
     move with the DCM error, the CoM is replanned from the measured state, and the walk goes on
     and stops standing. Without the measured-state replan (placo replans from its planned CoM)
-    the robot falls within about a second of this push."""
+    the robot falls within about a second of this push. The corrections are walked back over
+    the following steps: the robot ends on its line (it stopped 10 cm beside it without that)."""
     env, ctl = _reset(setup)
+    y0 = float(env.data.qpos[1])
 
     def push(t):
         return (-3.0, -40.0, 0.0) if 2.2 <= t < 2.4 else (0.0, 0.0, 0.0)
@@ -195,3 +219,4 @@ def test_side_push_while_walking_is_recovered(setup):
     assert st.push_adaptations > 0
     assert st.mode == "standing"
     assert float(env.data.qpos[2]) > 0.7
+    assert abs(float(env.data.qpos[1]) - y0) < 0.04

@@ -534,10 +534,14 @@ control:
       step_deadband: 0.02
       max_offset:
       - 0.12
-      - 0.1
+      - 0.2
       min_feet_width: 0.16
       max_feet_width: 0.45
       min_time_left: 0.05
+      return_gain: 0.5
+      return_step:
+      - 0.04
+      - 0.04
     fall:
       min_pelvis_height: 0.3
       foot_bodies:

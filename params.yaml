@@ -690,6 +690,9 @@ generate_demos:
     max_offset: 0.03
   settle_s: 0.5
   walk_timeout_s: 30.0
+  stance_tolerance:
+    position: 0.03
+    yaw_deg: 3.0
   keep_rejected: false
   render:
     cameras:

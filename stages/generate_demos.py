@@ -55,7 +55,8 @@ def build_runner(cfg: RootConfig, skills_path: str, source_path: str) -> TrialRu
         world_only = dataclasses.replace(cfg.control.collision, self_collision=False)
         checker = CollisionChecker(scene.model, scene.robot.body_ids, world_only, entities, env.data)
     return TrialRunner(env, cfg, cfg.generate_demos, plans_from_skills(doc), dag,
-                       source.streams["/action"], cfg.sim.state_hz, checker)  # fmt: skip
+                       source.streams["/action"], cfg.sim.state_hz, checker,
+                       source.streams.get("/state/qpos"))  # fmt: skip
 
 
 def run(cfg: RootConfig, paths: ArtifactPaths) -> None:

@@ -17,6 +17,9 @@ track_orientation: true
 palm_feedback: {gain: 0.0, max_offset: 0.03}
 settle_s: 0.5
 walk_timeout_s: 30.0
+# The last walk before a skill stops this close to the stance (the facade's default is 5 cm,
+# 5 deg): see docs/generate.md.
+stance_tolerance: {position: 0.03, yaw_deg: 3.0}
 keep_rejected: false
 render:
   cameras: [ego]

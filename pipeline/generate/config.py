@@ -27,6 +27,16 @@ class PalmFeedback:
 
 
 @dataclass
+class StanceTolerance:
+    """Arrival tolerance of the last walk before a skill (the stance it is replayed from),
+    tighter than the facade's default: the replay is open loop in the stance's frame, so the
+    stance's error is the palms' error."""
+
+    position: float = MISSING  # m
+    yaw_deg: float = MISSING
+
+
+@dataclass
 class RenderSettings:
     cameras: list[str] = MISSING
     image_height: int = MISSING
@@ -51,5 +61,6 @@ class GenerateConfig:
     palm_feedback: PalmFeedback = field(default_factory=PalmFeedback)
     settle_s: float = MISSING  # standing time after the last skill before judging
     walk_timeout_s: float = MISSING
+    stance_tolerance: StanceTolerance = field(default_factory=StanceTolerance)
     keep_rejected: bool = MISSING  # keep rejected trials' MCAP episodes (for debugging)
     render: RenderSettings = field(default_factory=RenderSettings)

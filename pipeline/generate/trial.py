@@ -20,7 +20,7 @@ from pipeline.generate.config import GenerateConfig
 from pipeline.generate.seeds import trial_seed
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.sim.spatial import yaw_quat
+from pipeline.sim.spatial import quat_yaw, yaw_quat
 from pipeline.skills.dag import SkillDAG
 from pipeline.skills.timeline import hand_geoms, subtree_geoms
 from pipeline.task.success import SuccessEvaluator
@@ -36,6 +36,9 @@ HOLD_DIST = 0.03  # m: a grasping hand this close to an object holds it (path ch
 # a correction the source never needed (a sideways step, a turn) stays possible.
 SOURCE_SPEED_FLOOR = 0.25
 MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this close to the source's
+# The source's palm motion after the last skill (a retreat after a release) is replayed up to
+# its last sample faster than this (m/s); the standing still after it is the settle's.
+TAIL_SPEED = 0.02
 
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
@@ -69,15 +72,19 @@ class TrialRunner:
         source_grasp: Stream,
         state_hz: float,
         checker=None,
+        source_qpos: Stream | None = None,
     ):
-        self.env, self.cfg, self.gen, self.plans, self.dag = env, cfg, gen, plans, dag
+        self.env, self.cfg, self.gen, self.dag = env, cfg, gen, dag
         self.grasp_src = source_grasp
         self.state_hz = state_hz
+        self.source_qpos = source_qpos
+        self.plans = {name: self._after_source_walk(plan) for name, plan in plans.items()}
         self.checker = checker
         self.controller = WholeBodyController(env, cfg)
         self.evaluator = SuccessEvaluator(env.scene)
-        self.walk_speeds = {name: self._source_walk_speed(plan) for name, plan in plans.items()}
-        self.source_turns = {name: self._source_turn(plan) for name, plan in plans.items()}
+        self.walk_speeds = {name: self._source_walk_speed(plan) for name, plan in self.plans.items()}
+        self.source_turns = {name: self._source_turn(plan) for name, plan in self.plans.items()}
+        self._frozen: dict[str, tuple] = {}  # each replayed skill's object pose at its start
 
     # ----------------------------------------------------------------- setup
     def _initial_state(self, seed: int, rng: np.random.Generator) -> None:
@@ -91,6 +98,45 @@ class TrialRunner:
         q[a + 3 : a + 7] = yaw_quat(yaw + math.radians(rng.uniform(-n.base_yaw_deg, n.base_yaw_deg)))
         mujoco.mj_forward(env.model, env.data)
         self.controller.reset()
+
+    def _after_source_walk(self, plan: SkillPlan) -> SkillPlan:
+        """``plan`` from where the source stopped walking, when its segment starts while the
+        source still walks (the end of a carry's turn: the annotation starts the place where
+        the palms start moving in the target's frame). The replay stands still, so the walk's
+        rest is the walk to the stance: the stance is the source's pelvis at the walk's last
+        command, in the object's frame at the segment's start (the frame of ``poses``), and the
+        replay starts there. Unchanged without the source's states."""
+        a, src = self.grasp_src, self.source_qpos
+        if src is None:
+            return plan
+        t0, t1 = plan.frames[0] / self.state_hz, plan.frames[1] / self.state_hz
+        walking = (a.t >= t0) & (a.t <= t1) & np.any(np.abs(a.data[:, -6:-3]) > 1e-6, axis=1)
+        if not walking.any():
+            return plan
+        last = min(round(float(a.t[np.flatnonzero(walking)[-1]]) * self.state_hz), plan.frames[1] - 1)
+        k = last - plan.frames[0]
+        if k <= 0:
+            return plan
+        m = self.env.model
+        d = mujoco.MjData(m)
+        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, plan.object)
+        d.qpos[:] = src.data[plan.frames[0]]
+        mujoco.mj_kinematics(m, d)
+        p_o, r_o = d.xpos[body].copy(), d.xmat[body].reshape(3, 3).copy()
+        base = self.env.scene.robot.base_qpos_adr
+        q = src.data[last]
+        yaw_o = math.atan2(r_o[1, 0], r_o[0, 0])
+        c, s = math.cos(-yaw_o), math.sin(-yaw_o)
+        dx, dy = q[base] - p_o[0], q[base + 1] - p_o[1]
+        yaw_p = quat_yaw(q[base + 3 : base + 7])
+        stance = np.array([c * dx - s * dy, s * dx + c * dy, (yaw_p - yaw_o + math.pi) % (2 * math.pi) - math.pi])
+        return dataclasses.replace(
+            plan,
+            stance=stance,
+            poses={ee: p[k:] for ee, p in plan.poses.items()},
+            frames=(last, plan.frames[1]),
+            measured={ee: p[k:] for ee, p in plan.measured.items()} if plan.measured else None,
+        )
 
     def _source_walk_speed(self, plan: SkillPlan) -> list[float] | None:
         """Speed caps [vx, vy, yaw rate] for the walk to ``plan``'s stance when the source made
@@ -144,12 +190,20 @@ class TrialRunner:
             shift *= MAX_TRANSFER_SHIFT / norm
         return float(stance[0] + shift[0]), float(stance[1] + shift[1]), float(stance[2])
 
-    def _walk(self, waypoint, speed: list[float] | None):
-        """The facade's walk to ``waypoint``, under the ``speed`` caps if given (this walk only)."""
+    def _walk(self, waypoint, speed: list[float] | None, stance: bool = False):
+        """The facade's walk to ``waypoint``, under the ``speed`` caps if given and, to a skill's
+        ``stance``, within ``stance_tolerance`` (this walk only)."""
         c = self.controller
         default = c.cfg.walk_to
+        changes: dict = {}
         if speed is not None:
-            c.cfg.walk_to = dataclasses.replace(default, max_speed=list(speed))
+            changes["max_speed"] = list(speed)
+        if stance:
+            tol = self.gen.stance_tolerance
+            changes["position_tolerance"] = min(default.position_tolerance, tol.position)
+            changes["yaw_tolerance_deg"] = min(default.yaw_tolerance_deg, tol.yaw_deg)
+        if changes:
+            c.cfg.walk_to = dataclasses.replace(default, **changes)
         try:
             return c.walk_to(*waypoint, timeout_s=self.gen.walk_timeout_s)
         finally:
@@ -169,6 +223,7 @@ class TrialRunner:
         seed = trial_seed(task, trial)
         rng = np.random.default_rng(seed)
         self._initial_state(seed, rng)
+        self._frozen.clear()
         env, c = self.env, self.controller
         self.evaluator.reset(env.data)
         meta = episode_meta(env, {}, seed, extra={"stage": "generate_demos", "trial": trial})
@@ -187,6 +242,8 @@ class TrialRunner:
                 done |= set(group)
                 if not ok:
                     break
+            if not result.reason:
+                self._run_tail(group, result)
             if not result.reason:
                 settle = c.stand(self.gen.settle_s)
                 success = self.evaluator.result()
@@ -231,8 +288,8 @@ class TrialRunner:
                 if blocked:
                     result.reason, result.detail = "collision_planned", blocked
                     return False
-            for waypoint in route:
-                walk = self._walk(waypoint, self.walk_speeds[lead.name])
+            for k, waypoint in enumerate(route):
+                walk = self._walk(waypoint, self.walk_speeds[lead.name], stance=k == len(route) - 1)
                 if not walk.ok:
                     return self._fail(walk, result, names)
             pos, rot = object_pose(env.model, env.data, lead.object)
@@ -240,6 +297,7 @@ class TrialRunner:
         step = max(1, round(self.state_hz / env.scene.sim_cfg.dataset_hz))
         steps = max(1, (frames - 1) // step + 1)
         frozen = {plan.name: object_pose(env.model, env.data, plan.object) for plan in plans}
+        self._frozen.update(frozen)
         palms = env.data.site_xpos
         sites = env.scene.robot.palm_site_ids
         offset: dict[str, np.ndarray] = {}
@@ -278,6 +336,74 @@ class TrialRunner:
         result.skills.append({"skills": names, "status": follow.status, "joint_set": follow.details.get("joint_set")})
         if not follow.ok:
             return self._fail(follow, result, names)
+        return True
+
+    def _source_tail(self, plan: SkillPlan) -> dict[str, np.ndarray]:
+        """The source's palm motion after ``plan`` ends, per end-effector: [T, 3] displacements
+        from the palm at the end, in the object's frame at the skill's start (as ``poses``),
+        one per source state frame, up to the last frame the palms still moved (empty without
+        the source's states, or when nothing moved)."""
+        src = self.source_qpos
+        end = plan.frames[1]
+        if src is None or end + 1 >= len(src.t):
+            return {}
+        m = self.env.model
+        d = mujoco.MjData(m)
+        sites = self.env.scene.robot.palm_site_ids
+        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, plan.object)
+        palms = {ee: [] for ee in plan.end_effectors}
+        rot0 = None
+        for f in [plan.frames[0], *range(end, len(src.t))]:
+            d.qpos[:] = src.data[f]
+            mujoco.mj_kinematics(m, d)
+            if rot0 is None:
+                rot0 = d.xmat[body].reshape(3, 3).copy()
+                continue
+            for ee in palms:
+                palms[ee].append(d.site_xpos[sites[ee.split("_")[0]]].copy())
+        out = {ee: (np.asarray(p) - p[0]) @ rot0 for ee, p in palms.items()}  # rot0.T @ each row
+        speed = np.max([np.linalg.norm(np.diff(p, axis=0), axis=1) for p in out.values()], axis=0) * self.state_hz
+        moving = np.flatnonzero(speed > TAIL_SPEED)
+        if not len(moving):
+            return {}
+        return {ee: p[: moving[-1] + 2] for ee, p in out.items()}
+
+    def _run_tail(self, names: list[str], result: TrialResult) -> bool:
+        """After the last skill, the source's palm motion that followed it (the retreat from a
+        released object: without it the palm rests on what it just set down), relative to the
+        replay's last palm targets, in the object's frame."""
+        env, c = self.env, self.controller
+        tails = {}
+        for plan in (self.plans[n] for n in names):
+            pos, rot = self._frozen[plan.name]
+            last = world_targets(plan, pos, rot, max(len(p) for p in plan.poses.values()) - 1)
+            for ee, disp in self._source_tail(plan).items():
+                tails[ee] = (last[ee][0], last[ee][1], disp @ rot.T)
+        if not tails:
+            return True
+        step = max(1, round(self.state_hz / env.scene.sim_cfg.dataset_hz))
+        frames = max(len(t[2]) for t in tails.values())
+        steps = max(1, (frames - 1) // step + 1)
+        end = max(self.plans[n].frames[1] for n in names)
+
+        def targets(k: int) -> list[PalmTarget]:
+            out = []
+            for ee, (p, r, disp) in tails.items():
+                out.append(PalmTarget(ee, p + disp[min(k * step, len(disp) - 1)],
+                                      r if self.gen.track_orientation else None))  # fmt: skip
+            return out
+
+        def grasp(k: int) -> np.ndarray:
+            g = self.grasp_src
+            i = min(int(np.searchsorted(g.t, (end + k * step) / self.state_hz)), len(g.t) - 1)
+            return g.data[i, -2:]
+
+        follow = c.follow(targets, grasp, steps, env.scene.sim_cfg.dataset_hz)
+        result.skills.append(
+            {"skills": ["tail"], "status": follow.status, "joint_set": follow.details.get("joint_set")}
+        )
+        if not follow.ok:
+            return self._fail(follow, result, [*names, "tail"])
         return True
 
     def _fail(self, motion, result: TrialResult, names: list[str]) -> bool:

@@ -15,7 +15,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -23,6 +22,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from pipeline.artifacts.atomic import write_text_atomic
 from pipeline.control.ik.config import IKConfig, JointSet
 from pipeline.control.ik.conversion import StateMap
 from pipeline.control.placo_model import CACHE as PAIRS_CACHE
@@ -88,9 +88,7 @@ class WholeBodyIK:
         path = resolve(PAIRS_CACHE) / f"ik-pairs-{hashlib.sha256(text.encode()).hexdigest()[:16]}.json"
         if not path.exists():
             path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-            tmp.write_text(text)
-            os.replace(tmp, path)
+            write_text_atomic(path, text)
         self.robot.load_collision_pairs(str(path))
 
     def self_collision(self, qpos: np.ndarray) -> str | None:

@@ -580,6 +580,9 @@ control:
       margin: 0.01
       trigger: 0.05
     balance_joints: .*_(hip|knee|ankle)_.*
+    arm_joints:
+      left: left_(shoulder_.*|elbow|wrist_.*)_joint
+      right: right_(shoulder_.*|elbow|wrist_.*)_joint
     regularization: 0.0001
     joint_sets:
     - name: arm

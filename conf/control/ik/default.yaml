@@ -24,6 +24,12 @@ self_collision:
 # and orientation, CoM over the feet): in the arm and arm_torso sets too, where they are not
 # chosen motions but that controller's balance.
 balance_joints: '.*_(hip|knee|ankle)_.*'
+# An arm whose palm has no target holds its pose in every set (its joints, per side): free,
+# the QP swung it to the joint limits as a counterweight for the CoM task (drill_lift: the idle
+# left arm at shoulder pitch 2.7 rad, and the swing's reaction turned the stance 30 deg).
+arm_joints:
+  left: 'left_(shoulder_.*|elbow|wrist_.*)_joint'
+  right: 'right_(shoulder_.*|elbow|wrist_.*)_joint'
 regularization: 1.0e-4
 # HumanoidMimicGen's escalating free-joint sets; the first that reaches every target wins.
 joint_sets:

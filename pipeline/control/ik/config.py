@@ -55,6 +55,10 @@ class IKConfig:
     # regular expression: the joints the lower-body controller moves to keep the CoM over the
     # feet; sets without the floating base let them follow (pelvis height and orientation held)
     balance_joints: str = MISSING
+    # side (left | right) -> regular expression over that arm's joints. An arm whose palm has
+    # no target holds its pose in every joint set: free, the QP swings it to its joint limits
+    # as a counterweight for the hard CoM task (and the swing's reaction spins the robot).
+    arm_joints: dict[str, str] = MISSING
     regularization: float = MISSING
     joint_sets: list[JointSet] = MISSING
     # Weighted joint displacement from the starting configuration (posture tasks).

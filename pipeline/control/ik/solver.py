@@ -109,8 +109,15 @@ class WholeBodyIK:
                 return f"self-collision: {m.body(b1).name} in {m.body(b2).name} by {-c.dist:.3f} m"
         return None
 
-    def _free(self, joint_set: JointSet) -> set[str]:
-        return {n for n in self.names if any(re.fullmatch(p, n) for p in joint_set.joints)}
+    def _free(self, joint_set: JointSet, targets: list[PalmTarget]) -> set[str]:
+        """The set's joints, less those of an arm whose palm has no target (it holds)."""
+        sides = {t.site.split("_")[0] for t in targets}
+        idle = [p for side, p in self.cfg.arm_joints.items() if side not in sides]
+        return {
+            n
+            for n in self.names
+            if any(re.fullmatch(p, n) for p in joint_set.joints) and not any(re.fullmatch(p, n) for p in idle)
+        }
 
     def _support_polygon(self) -> list[np.ndarray]:
         hx, hy = self.half_sole
@@ -135,7 +142,7 @@ class WholeBodyIK:
         solver = placo.KinematicsSolver(robot)
         solver.enable_joint_limits(True)
         solver.enable_velocity_limits(False)
-        free = self._free(joint_set)
+        free = self._free(joint_set, targets)
         # The standing controller executing the result balances whatever the upper body does:
         # with the legs "fixed" it still shifts the pelvis horizontally (at the commanded height
         # and orientation) to keep the CoM over the feet, so an arm or arm + torso solution that

@@ -52,9 +52,11 @@ def test_arm_reachable_target_uses_the_arm_with_the_legs_balancing(setup):
         assert result.joint_set == "arm"
         assert result.position_errors["right_palm"] <= cfg.control.ik.position_tolerance
         # the waist stays; the legs only balance as the standing controller does: pelvis height
-        # held, pelvis level, CoM over the feet's midpoint (the other arm may share that)
-        waist = [a for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True) if n.startswith("waist")]
-        assert np.allclose(result.qpos[waist], q0[waist])
+        # held, pelvis level, CoM over the feet's midpoint; the other arm holds its pose (free,
+        # it was swung to its limits as a counterweight)
+        held = [a for n, a in zip(scene.robot.joint_names, scene.robot.qpos_adr, strict=True)
+                if n.startswith(("waist", "left_shoulder", "left_elbow", "left_wrist"))]  # fmt: skip
+        assert np.allclose(result.qpos[held], q0[held])
         assert _pelvis_z(scene, result.qpos) == pytest.approx(_pelvis_z(scene, q0), abs=1e-4)
         solved = _fk_palms(scene, result.qpos, {})
         mujoco.mj_comPos(scene.model, solved)
@@ -137,8 +139,9 @@ def test_floor_target_keeps_the_pelvis_inside_the_controllers_range(setup):
 
 
 def test_solutions_are_level_and_centred_like_the_standing_controller(setup):
-    # a reach that keeps the pelvis above stand.hip_hinge.height: level, as the controller holds it
-    _, scene, env, ik = setup
+    # the pelvis pitched as the controller holds it at the solution's height (stand.hip_hinge:
+    # level above the hinge height, forward below), the CoM over the feet
+    cfg, scene, env, ik = setup
     q0 = env.data.qpos.copy()
     palm = _site(scene.model, env.data, "right_palm")
     result = ik.solve(q0, [PalmTarget("right_palm", palm + [0.15, 0.0, -0.2])], joint_sets=["arm_legs", "full_body"])
@@ -146,7 +149,8 @@ def test_solutions_are_level_and_centred_like_the_standing_controller(setup):
     data = _fk_palms(scene, result.qpos, {})
     mujoco.mj_comPos(scene.model, data)
     R = data.xmat[scene.robot.base_body].reshape(3, 3)
-    assert R[2, 2] > np.cos(np.radians(1.0))  # pelvis level
+    pitch = cfg.control.ik.hip_hinge.pitch(_pelvis_z(scene, result.qpos))
+    assert np.degrees(abs(np.arccos(np.clip(R[2, 2], -1, 1)) - pitch)) < 1.0
     feet = np.mean([_site(scene.model, data, f)[:2] for f in ("left_foot", "right_foot")], axis=0)
     assert np.linalg.norm(data.subtree_com[scene.robot.base_body][:2] - feet) < 5e-3
 

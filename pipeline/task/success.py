@@ -65,14 +65,16 @@ def _in_range(v: float, lo, hi) -> bool:
     return (lo is None or v >= lo) and (hi is None or v <= hi)
 
 
-def _contact_fn(ga: np.ndarray, gb: np.ndarray):
+def _contact_fn(ga: np.ndarray, gb: np.ndarray, ngeom: int):
+    # boolean masks over geom ids: indexing is ~10x cheaper than np.isin at every sample
+    in_a, in_b = np.zeros(ngeom, bool), np.zeros(ngeom, bool)
+    in_a[np.asarray(ga, dtype=int)], in_b[np.asarray(gb, dtype=int)] = True, True
+
     def fn(d, _init) -> bool:
         if d.ncon == 0:
             return False
         g = d.contact.geom[: d.ncon]
-        a0, b1 = np.isin(g[:, 0], ga), np.isin(g[:, 1], gb)
-        a1, b0 = np.isin(g[:, 1], ga), np.isin(g[:, 0], gb)
-        return bool(np.any((a0 & b1) | (a1 & b0)))
+        return bool(np.any((in_a[g[:, 0]] & in_b[g[:, 1]]) | (in_a[g[:, 1]] & in_b[g[:, 0]])))
 
     return fn
 
@@ -99,10 +101,10 @@ def _compile(node: P.Node, names: _Names):
         b = names.body(t.body)
         return lambda d, i: d.xmat[b][8] > t.min_cos
     if isinstance(t, P.Contact):
-        return _contact_fn(names.geoms(t.a), names.geoms(t.b))
+        return _contact_fn(names.geoms(t.a), names.geoms(t.b), m.ngeom)
     if isinstance(t, P.Grasped):
         hands = np.array([g for g in range(m.ngeom) if m.geom_bodyid[g] in names.hand_bodies])
-        return _contact_fn(names.geoms(t.body), hands)
+        return _contact_fn(names.geoms(t.body), hands, m.ngeom)
     if isinstance(t, P.NearHand | P.HandsFar):
         b, sites = names.body(t.body), names.palm_sites
 

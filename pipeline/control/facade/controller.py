@@ -254,26 +254,35 @@ class WholeBodyController:
     ) -> MotionResult:
         """Track a sequence of palm targets (a replayed skill) at ``rate_hz``.
 
-        Step 0 solves the whole-body IK with escalation from the measured state; later steps
-        re-solve from the previous solution with the same joint set and a few iterations (the
-        targets move little per step). Each solution's upper-body targets (plus optional
-        ``noise()``, the generator's motion noise) and pelvis height are held for one step
-        while the grasp signals follow ``grasp(k)``.
+        Step 0 solves the whole-body IK with escalation from the measured state (a miss under
+        ``follow.max_ik_error`` is tracked, not failed); later steps re-solve from the previous
+        solution with the same joint set and a few iterations (the targets move little per
+        step). Each solution's upper-body targets (plus optional ``noise()``, the generator's
+        motion noise) and pelvis height are held for one step while the grasp signals follow
+        ``grasp(k)``.
         """
         r, rf = self.scene.robot, self.cfg.follow
         plan, joint_set = self.env.data.qpos.copy(), None
         dt = 1.0 / rate_hz
+        # tracking: each solution's pelvis height within what the controller's slew rate covers
+        # in a step (step 0 and an escalation are fresh solves, unbounded)
+        step_z = self.loco.cfg.stand.pelvis_height_rate * dt
         for k in range(steps):
             sets = None if joint_set is None else [joint_set]
-            sol = self.ik.solve(plan, targets(k), joint_sets=sets,
+            sol = self.ik.solve(plan, targets(k), joint_sets=sets, pelvis_step=None if k == 0 else step_z,
                                 iterations=None if joint_set is None else rf.iterations)  # fmt: skip
             if joint_set is None:
-                if not sol.success:
+                # A start the IK only misses (no collision) by less than max_ik_error is tracked
+                # as a later step would be: a replay's targets are the source's commanded poses,
+                # which another grip or a stance a few cm off can put just out of reach.
+                missed = sol.reason.startswith("unreachable") and bool(sol.position_errors)
+                near = missed and max(sol.position_errors.values()) <= rf.max_ik_error
+                if not (sol.success or near):
                     return MotionResult(UNREACHABLE, sol.reason, details={"step": k, "tried": sol.tried})
                 joint_set = sol.joint_set
             worst = max(sol.position_errors.values(), default=0.0)
             if worst > rf.max_ik_error:  # the set that sufficed so far does not: escalate
-                sol = self.ik.solve(plan, targets(k))
+                sol = self.ik.solve(plan, targets(k))  # a fresh solve, as step 0's
                 worst = max(sol.position_errors.values(), default=0.0)
                 if not sol.success and worst > rf.max_ik_error:
                     return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with every joint set",

@@ -228,8 +228,17 @@ class WholeBodyIK:
         )
         return ok, self.map.from_placo(qpos), pos_err, rot_err
 
-    def _bounded_attempt(self, qpos, targets, joint_set: JointSet, iterations: int | None, avoid_self: bool = False):
-        """``_attempt`` with the pelvis height inside the lower-body controller's range.
+    def _bounded_attempt(
+        self,
+        qpos,
+        targets,
+        joint_set: JointSet,
+        iterations: int | None,
+        avoid_self: bool = False,
+        pelvis_step: float | None = None,
+    ):
+        """``_attempt`` with the pelvis height inside the lower-body controller's range (and
+        within ``pelvis_step`` of its height in ``qpos`` when given).
 
         placo's kinematics QP takes no inequality on a floating-base coordinate, so the bound
         is an active set of one: a solution whose pelvis left the range is solved again with
@@ -239,6 +248,9 @@ class WholeBodyIK:
         if not joint_set.floating_base:
             return out
         lo, hi = self.pelvis_range
+        if pelvis_step is not None:
+            z0 = float(qpos[self.map.base + 2])
+            lo, hi = max(lo, z0 - pelvis_step), min(hi, z0 + pelvis_step)
         z = float(out[1][self.map.base + 2])
         if lo <= z <= hi:
             return out
@@ -252,6 +264,7 @@ class WholeBodyIK:
         reject: Callable[[np.ndarray], str | None] | None = None,
         joint_sets: list[str] | None = None,
         iterations: int | None = None,
+        pelvis_step: float | None = None,
     ) -> IKResult:
         """Reach ``targets`` from the full MuJoCo ``qpos``, escalating the free joints.
 
@@ -263,18 +276,27 @@ class WholeBodyIK:
             joint_sets: names of the sets to try (default: all, in escalation order).
             iterations: QP iterations per attempt (default: ``ik.iterations``); tracking a
                 slowly moving target from the previous solution needs only a few.
+            pelvis_step: the largest pelvis height change from ``qpos`` (m), for tracking: a
+                solution may not raise or lower the pelvis faster than the controller does
+                (unbounded, a deep squat's solutions jumped 8 cm per step along the family
+                of leg postures that reach the same palms, and the next steps, solved from
+                there, lost the palms).
         """
         sets = [s for s in self.cfg.joint_sets if joint_sets is None or s.name in joint_sets]
         tried, best = [], None
         for joint_set in sets:
             tried.append(joint_set.name)
             try:
-                ok, sol, pos_err, rot_err = self._bounded_attempt(qpos, targets, joint_set, iterations)
+                ok, sol, pos_err, rot_err = self._bounded_attempt(
+                    qpos, targets, joint_set, iterations, pelvis_step=pelvis_step
+                )
                 reason = ""
                 if ok and self.self_collision(sol):
                     # Solved again with placo's self-collision avoidance on the arm pairs
                     # (2-3 ms per iteration, so only when the plain solution collides).
-                    ok, sol, pos_err, rot_err = self._bounded_attempt(qpos, targets, joint_set, iterations, True)
+                    ok, sol, pos_err, rot_err = self._bounded_attempt(
+                        qpos, targets, joint_set, iterations, True, pelvis_step
+                    )
             except RuntimeError as exc:  # placo raises on an infeasible QP
                 ok, sol, pos_err, rot_err = False, qpos.copy(), {}, {}
                 reason = f"{joint_set.name}: {str(exc).splitlines()[0]}"

@@ -1,6 +1,9 @@
 """One HumanoidMimicGen trial in physics: sample a new initial state, then for each frontier
 of the skill DAG walk to the adapted switch stance (collision-checked) and replay the
-adapted skill through whole-body IK with motion noise; judge it by the task predicate."""
+adapted skill through whole-body IK with motion noise; judge it by the task predicate.
+
+Reading the source demonstration's streams (beyond the adapted poses) is ``source.py``'s;
+planning the walk and telling what the hands carry is ``route.py``'s."""
 
 from __future__ import annotations
 
@@ -17,28 +20,16 @@ from pipeline.control.facade.controller import COLLIDED, FELL, TIMEOUT, UNREACHA
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.generate.adapt import SkillPlan, object_pose, world_stance, world_targets
 from pipeline.generate.config import GenerateConfig
+from pipeline.generate.route import RoutePlanner
 from pipeline.generate.seeds import trial_seed
+from pipeline.generate.source import SourceReplay
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.sim.spatial import quat_yaw, yaw_quat
+from pipeline.sim.spatial import yaw_quat
 from pipeline.skills.dag import SkillDAG
-from pipeline.skills.timeline import hand_geoms, subtree_geoms
 from pipeline.task.success import SuccessEvaluator
 
-# Lateral offsets (m) of the one detour waypoint tried when the straight walk collides, nearest
-# first: a shelf-sized obstacle (0.6-0.9 m wide) is passed with room for the walk's sway
-DETOUR_OFFSETS = (0.8, -0.8, 1.1, -1.1, 1.4, -1.4)
-
-HOLD_DIST = 0.03  # m: a grasping hand this close to an object holds it (path checks carry it)
-
-# A transfer walk (the source walked holding an object) is capped at the source walk's own
-# command magnitudes, but at least this share of the facade's caps in each component, so that
-# a correction the source never needed (a sideways step, a turn) stays possible.
-SOURCE_SPEED_FLOOR = 0.25
 MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this close to the source's
-# The source's palm motion after the last skill (a retreat after a release) is replayed up to
-# its last sample faster than this (m/s); the standing still after it is the settle's.
-TAIL_SPEED = 0.02
 
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
@@ -75,15 +66,17 @@ class TrialRunner:
         source_qpos: Stream | None = None,
     ):
         self.env, self.cfg, self.gen, self.dag = env, cfg, gen, dag
-        self.grasp_src = source_grasp
         self.state_hz = state_hz
-        self.source_qpos = source_qpos
-        self.plans = {name: self._after_source_walk(plan) for name, plan in plans.items()}
         self.checker = checker
         self.controller = WholeBodyController(env, cfg)
+        self.source = SourceReplay(env, source_grasp, source_qpos, state_hz, self.controller.cfg.walk_to.max_speed)
+        self.route = RoutePlanner(env, checker, self.controller)
+        self.plans = {name: self.source.after_walk(plan) for name, plan in plans.items()}
         self.evaluator = SuccessEvaluator(env.scene)
-        self.walk_speeds = {name: self._source_walk_speed(plan) for name, plan in self.plans.items()}
-        self.source_turns = {name: self._source_turn(plan) for name, plan in self.plans.items()}
+        # From the adapted plans: the source's walk before a skill ends where the skill now starts.
+        adapted = list(self.plans.values())
+        self.walk_speeds = {name: self.source.walk_speed(plan, adapted) for name, plan in self.plans.items()}
+        self.source_turns = {name: self.source.turn(plan, adapted) for name, plan in self.plans.items()}
         self._frozen: dict[str, tuple] = {}  # each replayed skill's object pose at its start
 
     # ----------------------------------------------------------------- setup
@@ -98,72 +91,6 @@ class TrialRunner:
         q[a + 3 : a + 7] = yaw_quat(yaw + math.radians(rng.uniform(-n.base_yaw_deg, n.base_yaw_deg)))
         mujoco.mj_forward(env.model, env.data)
         self.controller.reset()
-
-    def _after_source_walk(self, plan: SkillPlan) -> SkillPlan:
-        """``plan`` from where the source stopped walking, when its segment starts while the
-        source still walks (the end of a carry's turn: the annotation starts the place where
-        the palms start moving in the target's frame). The replay stands still, so the walk's
-        rest is the walk to the stance: the stance is the source's pelvis at the walk's last
-        command, in the object's frame at the segment's start (the frame of ``poses``), and the
-        replay starts there. Unchanged without the source's states."""
-        a, src = self.grasp_src, self.source_qpos
-        if src is None:
-            return plan
-        t0, t1 = plan.frames[0] / self.state_hz, plan.frames[1] / self.state_hz
-        walking = (a.t >= t0) & (a.t <= t1) & np.any(np.abs(a.data[:, -6:-3]) > 1e-6, axis=1)
-        if not walking.any():
-            return plan
-        last = min(round(float(a.t[np.flatnonzero(walking)[-1]]) * self.state_hz), plan.frames[1] - 1)
-        k = last - plan.frames[0]
-        if k <= 0:
-            return plan
-        m = self.env.model
-        d = mujoco.MjData(m)
-        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, plan.object)
-        d.qpos[:] = src.data[plan.frames[0]]
-        mujoco.mj_kinematics(m, d)
-        p_o, r_o = d.xpos[body].copy(), d.xmat[body].reshape(3, 3).copy()
-        base = self.env.scene.robot.base_qpos_adr
-        q = src.data[last]
-        yaw_o = math.atan2(r_o[1, 0], r_o[0, 0])
-        c, s = math.cos(-yaw_o), math.sin(-yaw_o)
-        dx, dy = q[base] - p_o[0], q[base + 1] - p_o[1]
-        yaw_p = quat_yaw(q[base + 3 : base + 7])
-        stance = np.array([c * dx - s * dy, s * dx + c * dy, (yaw_p - yaw_o + math.pi) % (2 * math.pi) - math.pi])
-        return dataclasses.replace(
-            plan,
-            stance=stance,
-            poses={ee: p[k:] for ee, p in plan.poses.items()},
-            frames=(last, plan.frames[1]),
-            measured={ee: p[k:] for ee, p in plan.measured.items()} if plan.measured else None,
-        )
-
-    def _source_walk_speed(self, plan: SkillPlan) -> list[float] | None:
-        """Speed caps [vx, vy, yaw rate] for the walk to ``plan``'s stance when the source made
-        that walk holding an object (a carry, a push: part of the skill, HumanoidMimicGen's
-        transfer), else None (the facade's caps). The walk is the source's between the end of
-        the skill before ``plan`` and ``plan``'s start; the caps are its largest commands."""
-        a, window = self.grasp_src, self._source_walk_window(plan)
-        if not window.any():
-            return None
-        cmd, grasp = np.abs(a.data[window, -6:-3]), a.data[window, -2:]
-        walking = np.any(cmd > 1e-6, axis=1)
-        if not walking.any() or not np.any(grasp[walking] > 0):
-            return None
-        default = np.asarray(self.controller.cfg.walk_to.max_speed, float)
-        return np.clip(cmd[walking].max(axis=0), SOURCE_SPEED_FLOOR * default, default).tolist()
-
-    def _source_walk_window(self, plan: SkillPlan) -> np.ndarray:
-        """Mask of the source's action samples between the skill before ``plan`` and ``plan``."""
-        before = [p.frames[1] for p in self.plans.values() if p.frames[1] < plan.frames[0]]
-        t0, t1 = (max(before) if before else 0) / self.state_hz, plan.frames[0] / self.state_hz
-        return (self.grasp_src.t >= t0) & (self.grasp_src.t <= t1)
-
-    def _source_turn(self, plan: SkillPlan) -> float:
-        """The source walk's turn before ``plan`` (rad): its yaw-rate commands, integrated."""
-        a, window = self.grasp_src, self._source_walk_window(plan)
-        dt = float(np.median(np.diff(a.t))) if len(a.t) > 1 else 0.0
-        return float(np.sum(a.data[window, -4]) * dt)
 
     def _transfer_goal(self, plan: SkillPlan, pos: np.ndarray, rot: np.ndarray, stance) -> tuple:
         """The stance of a transfer walk, object-centric: the held palms (and so the object in
@@ -208,13 +135,6 @@ class TrialRunner:
             return c.walk_to(*waypoint, timeout_s=self.gen.walk_timeout_s)
         finally:
             c.cfg.walk_to = default
-
-    def _grasp_at(self, plan: SkillPlan, k: int) -> np.ndarray:
-        """Source grasp signals at segment step ``k`` (the dataset rate, from the segment start)."""
-        t = (plan.frames[0] / self.state_hz) + k / self.env.scene.sim_cfg.dataset_hz
-        g = self.grasp_src
-        i = min(int(np.searchsorted(g.t, t)), len(g.t) - 1)
-        return g.data[i, -2:]
 
     # ------------------------------------------------------------------ run
     def run(self, trial: int, path) -> TrialResult:
@@ -276,15 +196,15 @@ class TrialRunner:
         pos, rot = object_pose(env.model, env.data, lead.object)
         if gen.locomotion_interleaving:
             goal = world_stance(lead, pos, rot)
-            if self.walk_speeds[lead.name] is not None and self._held_objects():
-                if self.checker is not None and not self._collides(lead.object):
+            if self.walk_speeds[lead.name] is not None and self.route.held_objects():
+                if self.checker is not None and not self.route.collides(lead.object):
                     # A marked zone: only its position matters (its yaw is no face to place
                     # against); the walk turns as much as the source's did, a push goes straight.
                     goal = (*goal[:2], self.controller.base_pose[1] + self.source_turns[lead.name])
                 goal = self._transfer_goal(lead, pos, rot, goal)
             route = [goal]
             if gen.collision_check and self.checker is not None:
-                route, blocked = self._plan_route(goal, lead.object)
+                route, blocked = self.route.plan(goal, lead.object)
                 if blocked:
                     result.reason, result.detail = "collision_planned", blocked
                     return False
@@ -323,7 +243,7 @@ class TrialRunner:
         def grasp(k: int) -> np.ndarray:
             g = np.zeros(2)
             for plan in plans:
-                src = self._grasp_at(plan, k)
+                src = self.source.grasp_at(plan, k)
                 for ee in plan.end_effectors:
                     side = 0 if ee.startswith("left") else 1
                     g[side] = max(g[side], src[side])
@@ -338,36 +258,6 @@ class TrialRunner:
             return self._fail(follow, result, names)
         return True
 
-    def _source_tail(self, plan: SkillPlan) -> dict[str, np.ndarray]:
-        """The source's palm motion after ``plan`` ends, per end-effector: [T, 3] displacements
-        from the palm at the end, in the object's frame at the skill's start (as ``poses``),
-        one per source state frame, up to the last frame the palms still moved (empty without
-        the source's states, or when nothing moved)."""
-        src = self.source_qpos
-        end = plan.frames[1]
-        if src is None or end + 1 >= len(src.t):
-            return {}
-        m = self.env.model
-        d = mujoco.MjData(m)
-        sites = self.env.scene.robot.palm_site_ids
-        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, plan.object)
-        palms = {ee: [] for ee in plan.end_effectors}
-        rot0 = None
-        for f in [plan.frames[0], *range(end, len(src.t))]:
-            d.qpos[:] = src.data[f]
-            mujoco.mj_kinematics(m, d)
-            if rot0 is None:
-                rot0 = d.xmat[body].reshape(3, 3).copy()
-                continue
-            for ee in palms:
-                palms[ee].append(d.site_xpos[sites[ee.split("_")[0]]].copy())
-        out = {ee: (np.asarray(p) - p[0]) @ rot0 for ee, p in palms.items()}  # rot0.T @ each row
-        speed = np.max([np.linalg.norm(np.diff(p, axis=0), axis=1) for p in out.values()], axis=0) * self.state_hz
-        moving = np.flatnonzero(speed > TAIL_SPEED)
-        if not len(moving):
-            return {}
-        return {ee: p[: moving[-1] + 2] for ee, p in out.items()}
-
     def _run_tail(self, names: list[str], result: TrialResult) -> bool:
         """After the last skill, the source's palm motion that followed it (the retreat from a
         released object: without it the palm rests on what it just set down), relative to the
@@ -377,7 +267,7 @@ class TrialRunner:
         for plan in (self.plans[n] for n in names):
             pos, rot = self._frozen[plan.name]
             last = world_targets(plan, pos, rot, max(len(p) for p in plan.poses.values()) - 1)
-            for ee, disp in self._source_tail(plan).items():
+            for ee, disp in self.source.tail(plan).items():
                 tails[ee] = (last[ee][0], last[ee][1], disp @ rot.T)
         if not tails:
             return True
@@ -394,9 +284,7 @@ class TrialRunner:
             return out
 
         def grasp(k: int) -> np.ndarray:
-            g = self.grasp_src
-            i = min(int(np.searchsorted(g.t, (end + k * step) / self.state_hz)), len(g.t) - 1)
-            return g.data[i, -2:]
+            return self.source.grasp_at_time((end + k * step) / self.state_hz)
 
         follow = c.follow(targets, grasp, steps, env.scene.sim_cfg.dataset_hz)
         result.skills.append(
@@ -411,101 +299,3 @@ class TrialRunner:
                          TIMEOUT: "walk_timeout"}.get(motion.status, "predicate_false")  # fmt: skip
         result.detail = f"{'+'.join(names)}: {motion.reason}"
         return False
-
-    def _carried_objects(self) -> list[str]:
-        """The held objects and, transitively, the task objects resting on or against them (a
-        box on a pushed cart goes along with it)."""
-        env = self.env
-        m, d = env.model, env.data
-        carried = self._held_objects()
-        body_of = {}
-        for obj in env.scene.task.objects:
-            for b in env.scene.entities[obj.name].subtree_body_ids:
-                body_of[int(b)] = obj.name
-        touching = set()
-        for i in range(d.ncon):
-            c = d.contact[i]
-            a, b = body_of.get(int(m.geom_bodyid[c.geom1])), body_of.get(int(m.geom_bodyid[c.geom2]))
-            if a and b and a != b:
-                touching |= {(a, b), (b, a)}
-        grew = True
-        while grew:
-            new = {b for a, b in touching if a in carried and b not in carried}
-            carried += sorted(new)
-            grew = bool(new)
-        return carried
-
-    def _held_objects(self) -> list[str]:
-        """Task objects a palm holds now: its grasp signal is on and the hand is within
-        HOLD_DIST of the object (adhesion holds through a thin gap, contacts come and go)."""
-        env, c = self.env, self.controller
-        m, d = env.model, env.data
-        out = []
-        for obj in env.scene.task.objects:
-            geoms = subtree_geoms(m, env.scene.entities[obj.name].body_id)
-            for side, g in zip(("left", "right"), c.action.grasp, strict=True):
-                if g <= 0.0:
-                    continue
-                near = min((mujoco.mj_geomDistance(m, d, h, o, HOLD_DIST, None)
-                            for h in hand_geoms(m, f"{side}_palm") for o in geoms), default=HOLD_DIST)  # fmt: skip
-                if near < HOLD_DIST:
-                    out.append(obj.name)
-                    break
-        return out
-
-    def _plan_route(self, goal, target: str) -> tuple[list[tuple[float, float, float]], str]:
-        """Waypoints to ``goal``: the straight walk if the sphere model finds it free, else a
-        detour through one point beside the path's middle (the nearest free one), else the
-        straight walk's collision as the reason."""
-        blocked = self._path_blocked(goal, target=target)
-        if not blocked:
-            return [goal], ""
-        a = self.env.scene.robot.base_qpos_adr
-        here = self.env.data.qpos[a : a + 2].copy()
-        delta = np.asarray(goal[:2]) - here
-        length = float(np.linalg.norm(delta))
-        if length < 1e-6:
-            return [goal], blocked
-        side = np.array([-delta[1], delta[0]]) / length
-        mid = here + 0.5 * delta
-        for offset in DETOUR_OFFSETS:
-            x, y = mid + offset * side
-            via = (float(x), float(y), float(math.atan2(goal[1] - y, goal[0] - x)))
-            if not self._path_blocked(via, target=target) and not self._path_blocked(goal, (x, y), target):
-                return [via, goal], ""
-        return [goal], blocked
-
-    def _collides(self, entity: str) -> bool:
-        """Whether the sphere model has world spheres of ``entity`` (a marked zone has none)."""
-        bodies = set(self.checker.entities.get(entity, ()))
-        return any(b in bodies for b in self.checker.world_bodies)
-
-    def _path_blocked(self, goal, start_xy=None, target: str | None = None) -> str:
-        """Sphere-model check of the straight walk to ``goal`` (the current body pose slid
-        along the base path, from ``start_xy`` if given): a reason when it collides. While
-        carrying, the held objects go along and the hands may touch the place ``target`` (the
-        links meant to be in contact, as HumanoidMimicGen shrinks them)."""
-        env, r = self.env, self.env.scene.robot
-        a = r.base_qpos_adr
-        start = env.data.qpos.copy()
-        if start_xy is not None:
-            start[a : a + 2] = start_xy
-        end = start.copy()
-        end[a : a + 2] = goal[:2]
-        end[a + 3 : a + 7] = yaw_quat(goal[2])
-        self.checker.set_world(env.data)
-        held = self._carried_objects()
-        for obj in held:  # carried along: the straight-slide check would leave it behind
-            self.checker.allowed[:, self.checker._targets(obj)] = True
-        if held and target is not None and self._collides(target):  # a zone has nothing to touch
-            m = env.model
-            for side in ("left", "right"):
-                for body in {int(m.geom_bodyid[g]) for g in hand_geoms(m, f"{side}_palm")}:
-                    self.checker.allow_contact(m.body(body).name, target)
-        path = self.checker.check_path(np.stack([start, end]))
-        if held:
-            self.checker.reset_contacts()
-        if path.collides:
-            i = int(np.flatnonzero(path.samples.collides)[0])
-            return f"walk to ({goal[0]:.2f}, {goal[1]:.2f}): {path.samples.reason(i)}"
-        return ""

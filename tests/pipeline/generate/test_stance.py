@@ -15,6 +15,7 @@ import pytest
 from pipeline.artifacts.episode import Stream
 from pipeline.control.facade.config import WalkToConfig
 from pipeline.generate.adapt import SkillPlan
+from pipeline.generate.source import SourceReplay
 from pipeline.generate.trial import TrialRunner
 from pipeline.sim.env import SimEnv
 from pipeline.sim.spatial import yaw_quat
@@ -27,12 +28,11 @@ def env(scenes):
     return SimEnv(scenes("box_table_to_shelf")[1])
 
 
-def _fake(env, qpos: np.ndarray, action: np.ndarray) -> SimpleNamespace:
+def _source(env, qpos: np.ndarray, action: np.ndarray) -> SourceReplay:
     t_q = np.arange(len(qpos)) / STATE_HZ
     t_a = np.arange(len(action)) / 25.0
     states = Stream(t_q, qpos, [str(i) for i in range(qpos.shape[1])])
-    return SimpleNamespace(env=env, state_hz=STATE_HZ, source_qpos=states,
-                           grasp_src=Stream(t_a, action, [str(i) for i in range(23)]))  # fmt: skip
+    return SourceReplay(env, Stream(t_a, action, [str(i) for i in range(23)]), states, STATE_HZ, [0.3, 0.15, 0.5])
 
 
 def _plan(frames, n) -> SkillPlan:
@@ -73,8 +73,7 @@ def test_stance_is_where_the_source_stopped_walking(env):
     qpos[150:, a + 3 : a + 7] = yaw_quat(-math.pi / 2)
     action = np.zeros((150, 23))
     action[20:76, 17] = 0.2  # walking until t = 3.0 s (state frame 150)
-    fake = _fake(env, qpos, action)
-    plan = TrialRunner._after_source_walk(fake, _plan((100, 250), 151))
+    plan = _source(env, qpos, action).after_walk(_plan((100, 250), 151))
     assert plan.frames == (150, 250) and plan.poses["right_palm"][0, 0] == 50.0
     assert len(plan.poses["right_palm"]) == 101 and len(plan.measured["right_palm"]) == 101
     body = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, "shelf")
@@ -86,7 +85,7 @@ def test_stance_is_where_the_source_stopped_walking(env):
     want = [c * d[0] + s * d[1], -s * d[0] + c * d[1], (-math.pi / 2 - yaw + math.pi) % (2 * math.pi) - math.pi]
     assert plan.stance == pytest.approx(want, abs=1e-6)
     action[:] = 0.0  # the source stood still in the segment: the plan is unchanged
-    same = TrialRunner._after_source_walk(_fake(env, qpos, action), _plan((100, 250), 151))
+    same = _source(env, qpos, action).after_walk(_plan((100, 250), 151))
     assert same.frames == (100, 250) and same.stance == pytest.approx(np.zeros(3))
 
 
@@ -98,12 +97,11 @@ def test_tail_is_the_source_palm_motion_after_the_last_skill(env):
     a = env.scene.robot.base_qpos_adr
     rise = np.clip((np.arange(n) - 100) / STATE_HZ, 0.0, 1.0) * 0.1
     qpos[:, a + 2] += rise
-    fake = _fake(env, qpos, np.zeros((150, 23)))
-    tail = TrialRunner._source_tail(fake, dataclasses.replace(_plan((0, 100), 101)))["right_palm"]
+    tail = _source(env, qpos, np.zeros((150, 23))).tail(dataclasses.replace(_plan((0, 100), 101)))["right_palm"]
     body = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, "shelf")
     r = env.data.xmat[body].reshape(3, 3)
     assert len(tail) == pytest.approx(STATE_HZ + 1, abs=1), "up to the last frame it moved"
     assert (r @ tail[-1]) == pytest.approx([0.0, 0.0, 0.1], abs=1e-6)
     assert tail[0] == pytest.approx(np.zeros(3))
     qpos[:, a + 2] -= rise  # nothing moved after the skill: no tail
-    assert TrialRunner._source_tail(_fake(env, qpos, np.zeros((150, 23))), _plan((0, 100), 101)) == {}
+    assert _source(env, qpos, np.zeros((150, 23))).tail(_plan((0, 100), 101)) == {}

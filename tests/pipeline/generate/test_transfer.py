@@ -3,15 +3,13 @@ riding on the held one go along in the path check."""
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
 from pipeline.artifacts.episode import Stream
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.generate.adapt import SkillPlan
-from pipeline.generate.trial import SOURCE_SPEED_FLOOR, TrialRunner
+from pipeline.generate.source import SOURCE_SPEED_FLOOR, SourceReplay
 from stages import annotate_skills, generate_demos, source_demo
 from tests.conftest import load_config
 
@@ -24,11 +22,10 @@ def _plan(name: str, frames: tuple[int, int]) -> SkillPlan:
 
 def _speed(plans: dict, action: np.ndarray, name: str):
     t = np.arange(len(action)) / 25.0  # the action stream's rate, state frames at 50 Hz
-    facade = SimpleNamespace(cfg=SimpleNamespace(walk_to=SimpleNamespace(max_speed=DEFAULT_CAPS)))
-    fake = SimpleNamespace(state_hz=50.0, plans=plans, controller=facade,
-                           grasp_src=Stream(t, action, [str(i) for i in range(23)]))  # fmt: skip
-    fake._source_walk_window = lambda plan: TrialRunner._source_walk_window(fake, plan)
-    return TrialRunner._source_walk_speed(fake, plans[name]), TrialRunner._source_turn(fake, plans[name])
+    # No env: the walk's caps and turn read only the action stream.
+    source = SourceReplay(None, Stream(t, action, [str(i) for i in range(23)]), None, 50.0, DEFAULT_CAPS)
+    all_plans = list(plans.values())
+    return source.walk_speed(plans[name], all_plans), source.turn(plans[name], all_plans)
 
 
 def test_transfer_walk_caps_are_the_source_walks():
@@ -71,14 +68,14 @@ def test_push_walk_carries_the_box_at_the_source_speed(push_runner):
     assert caps[0] < DEFAULT_CAPS[0], "the source pushes slower than the facade walks"
     env = runner.env
     seen = {}
-    plan_route = runner._plan_route
+    plan_route = runner.route.plan
 
     def spy(goal, target):  # called as the push walk is planned, right after reach_handle
-        seen["carried"] = runner._carried_objects()
+        seen["carried"] = runner.route.carried_objects()
         seen["walk_start"] = env.time
         return plan_route(goal, target)
 
-    runner._plan_route = spy
+    runner.route.plan = spy
     result = runner.run(0, out / "trial_000000.mcap")
     assert result.reason != "collision_planned", result.detail
     assert seen["carried"] == ["cart", "box"], "the box riding on the held cart goes along"

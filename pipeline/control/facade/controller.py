@@ -267,6 +267,7 @@ class WholeBodyController:
         # tracking: each solution's pelvis height within what the controller's slew rate covers
         # in a step (step 0 and an escalation are fresh solves, unbounded)
         step_z = self.loco.cfg.stand.pelvis_height_rate * dt
+        tol, retry_at = self.ik.cfg.position_tolerance, 0.0
         for k in range(steps):
             sets = None if joint_set is None else [joint_set]
             sol = self.ik.solve(plan, targets(k), joint_sets=sets, pelvis_step=None if k == 0 else step_z,
@@ -281,13 +282,19 @@ class WholeBodyController:
                     return MotionResult(UNREACHABLE, sol.reason, details={"step": k, "tried": sol.tried})
                 joint_set = sol.joint_set
             worst = max(sol.position_errors.values(), default=0.0)
-            if worst > rf.max_ik_error:  # the set that sufficed so far does not: escalate
-                sol = self.ik.solve(plan, targets(k))  # a fresh solve, as step 0's
-                worst = max(sol.position_errors.values(), default=0.0)
-                if not sol.success and worst > rf.max_ik_error:
-                    return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with every joint set",
-                                        details={"step": k, "joint_set": joint_set})  # fmt: skip
-                joint_set = sol.joint_set
+            # The set that sufficed so far misses the targets: escalate (a fresh solve with every
+            # set, as step 0's) and keep whichever misses less. Waiting for max_ik_error left a
+            # press 1 cm short with the arm alone, where the waist reaches it. A failed
+            # escalation is retried only once the miss has grown by another tolerance.
+            if worst > tol and worst > retry_at:
+                fresh = self.ik.solve(plan, targets(k))
+                fresh_worst = max(fresh.position_errors.values(), default=math.inf)
+                if fresh_worst < worst:
+                    sol, worst, joint_set = fresh, fresh_worst, fresh.joint_set
+                retry_at = 0.0 if worst <= tol else worst + tol
+            if worst > rf.max_ik_error:
+                return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with every joint set",
+                                    details={"step": k, "joint_set": joint_set})  # fmt: skip
             plan = sol.qpos
             upper = plan[r.qpos_adr][self._upper_idx]
             self.action.upper_body = upper + (noise() if noise is not None else 0.0)

@@ -180,13 +180,23 @@ class TrialRunner:
         return result
 
     def _why_false(self) -> str:
-        """A trial that ran to the end without success: dropped object, or just not there."""
+        """A trial that ran to the end without success: an object that started off the floor
+        lies on it (dropped: below 8 cm, or touching the floor, as a drill on its side does
+        at 11 cm), or just not there (predicate false)."""
         m, d = self.env.model, self.env.data
+        floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
         for obj in self.env.scene.task.objects:
-            body = self.env.scene.entities[obj.name].body_id
-            if d.xpos[body][2] < 0.08 and self.env.initial_xpos[body][2] > 0.2:
+            entity = self.env.scene.entities[obj.name]
+            body = entity.body_id
+            if self.env.initial_xpos[body][2] <= 0.2:
+                continue
+            bodies = set(int(b) for b in entity.subtree_body_ids)
+            on_floor = any(
+                floor in (c.geom1, c.geom2) and bodies & {int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])}
+                for c in d.contact[: d.ncon]
+            )
+            if d.xpos[body][2] < 0.08 or on_floor:
                 return "dropped"
-        del m
         return "predicate_false"
 
     def _run_group(self, names: list[str], rng, result: TrialResult) -> bool:

@@ -487,15 +487,18 @@ control:
       com_end_weight: 1000.0
       com_join_tolerance: 0.01
       com_feedforward_max_speed: 0.3
+      stance_feet_measured: true
     solver:
       feet:
         kp: 300.0
         weight: 10.0
       contact:
+        model: hybrid
         length: 0.17
         width: 0.07
         mu: 0.8
         weight_moments: 0.001
+        weight_forces: 1.0e-05
       com:
         kp: 100.0
         weight: 1.0

@@ -7,6 +7,8 @@ import hashlib
 import os
 from pathlib import Path
 
+import numpy as np
+
 from pipeline.paths import resolve
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.robot_spec import load_robot_spec
@@ -16,9 +18,29 @@ CACHE = "assets/cache/placo"
 PLACO_BASE_OFFSET = 0.793
 
 
-def placo_mjcf(robot: RobotConfig) -> Path:
-    """Path of the robot-only MJCF (cached by content)."""
-    xml = load_robot_spec(robot).to_xml()
+def _quat_rotate(q, v) -> np.ndarray:
+    """Rotate ``v`` by the unit quaternion ``q`` (w, x, y, z)."""
+    w, u = float(q[0]), np.asarray(q[1:], float)
+    v = np.asarray(v, float)
+    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+
+
+Frames = dict[str, tuple[str, list[float]]]
+
+
+def placo_mjcf(robot: RobotConfig, frames: Frames | None = None) -> Path:
+    """Path of the robot-only MJCF (cached by content).
+
+    ``frames`` adds frames for placo only (MuJoCo never sees them): new site name ->
+    ``(site, offset)``, the offset in that existing site's frame (e.g. sole corners from the
+    ``left_foot`` site).
+    """
+    spec = load_robot_spec(robot)
+    for name, (ref, offset) in sorted((frames or {}).items()):
+        site = spec.site(ref)
+        pos = np.asarray(site.pos, float) + _quat_rotate(site.quat, offset)
+        site.parent.add_site(name=name, pos=pos, quat=site.quat, size=[0.005, 0.005, 0.005], group=5)
+    xml = spec.to_xml()
     digest = hashlib.sha256(xml.encode()).hexdigest()[:16]
     out = resolve(CACHE) / f"{robot.name}-{digest}.xml"
     if not out.exists():
@@ -29,11 +51,12 @@ def placo_mjcf(robot: RobotConfig) -> Path:
     return out
 
 
-def load_placo_robot(robot: RobotConfig, humanoid: bool = True):
-    """A ``placo.HumanoidRobot`` (or plain ``RobotWrapper``) on the project's G1 model."""
+def load_placo_robot(robot: RobotConfig, humanoid: bool = True, frames: Frames | None = None):
+    """A ``placo.HumanoidRobot`` (or plain ``RobotWrapper``) on the project's G1 model, with
+    the extra placo-only ``frames`` of ``placo_mjcf``."""
     import placo
 
-    path = str(placo_mjcf(robot))
+    path = str(placo_mjcf(robot, frames))
     if humanoid:
         return placo.HumanoidRobot(path, placo.Flags.mjcf)
     return placo.RobotWrapper(path, placo.Flags.mjcf)

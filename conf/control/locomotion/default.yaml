@@ -26,9 +26,12 @@ gait:
   com_end_weight: 1000.0
   com_join_tolerance: 0.01
   com_feedforward_max_speed: 0.3  # lateral CoM acceleration feed-forward below it (see gait.py)
+  stance_feet_measured: true  # a stance foot's target is where it is; its offset fades out in the swing
 solver:
   feet: {kp: 300.0, weight: 10.0}
-  contact: {length: 0.17, width: 0.07, mu: 0.8, weight_moments: 1.0e-3}
+  # hybrid: planar contact in double support, four corner point contacts (friction pyramids,
+  # so the yaw moment is bounded) on the stance sole in single support; see wbc.py
+  contact: {model: hybrid, length: 0.17, width: 0.07, mu: 0.8, weight_moments: 1.0e-3, weight_forces: 1.0e-5}
   com: {kp: 100.0, weight: 1.0}
   pelvis_orientation: {kp: 300.0, weight: 1.0}
   pelvis_height: {kp: 100.0, weight: 1.0}

@@ -34,6 +34,7 @@ class GaitConfig:
     com_end_weight: float = MISSING  # soft weight joining that CoM plan to placo's (ZMP tracking: 1)
     com_join_tolerance: float = MISSING  # m of DCM difference below which that plan has joined placo's
     com_feedforward_max_speed: float = MISSING  # m/s, forward speed above which no CoM acceleration is fed forward
+    stance_feet_measured: bool = MISSING  # feet on the floor are held where they are, not where planned
 
 
 @dataclass
@@ -44,10 +45,17 @@ class TaskGains:
 
 @dataclass
 class ContactConfig:
-    length: float = MISSING  # m, planar contact rectangle along the foot
+    """The QP's model of a sole on the floor (wbc.py)."""
+
+    # hybrid: planar in double support, corners on the stance sole in single support; corners:
+    # four unilateral point contacts at the rectangle's corners (yaw moment bounded) always;
+    # planar: placo's Contact6D always (CoP and friction bounded, the yaw moment not)
+    model: str = MISSING
+    length: float = MISSING  # m, contact rectangle along the foot
     width: float = MISSING
     mu: float = MISSING
-    weight_moments: float = MISSING  # regularisation of contact moments in the QP
+    weight_moments: float = MISSING  # planar: regularisation of the contact moments in the QP
+    weight_forces: float = MISSING  # corners: regularisation of the corner forces in the QP
 
 
 @dataclass

@@ -11,6 +11,7 @@ planned one and the next footsteps move with the error (push recovery).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -21,7 +22,7 @@ from pipeline.control.locomotion.config import LocomotionConfig
 from pipeline.control.locomotion.fall import FallDetector
 from pipeline.control.locomotion.gait import SIDES, GaitPlanner, GaitSample
 from pipeline.control.locomotion.state import StateSync
-from pipeline.control.locomotion.wbc import WholeBodySolver
+from pipeline.control.locomotion.wbc import WholeBodySolver, sole_corner_frames
 from pipeline.control.placo_model import load_placo_robot
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.scene import Scene
@@ -78,7 +79,7 @@ class LocomotionController:
         # ``step`` returns the last torques (zero-order hold), so callers keep their rate.
         self.every = max(1, round(1.0 / (self.dt * cfg.solve_hz))) if cfg.solve_hz else 1
         r = scene.robot
-        self.robot = load_placo_robot(robot_cfg)
+        self.robot = load_placo_robot(robot_cfg, frames=sole_corner_frames(cfg.solver.contact))
         self.sync = StateSync(r, self.robot)
         ctrl = scene.model.actuator_ctrlrange[r.motor_ids]
         self.lo, self.hi = ctrl[:, 0], ctrl[:, 1]
@@ -101,6 +102,8 @@ class LocomotionController:
         # that last walked some of it back
         self._phase, self._reference, self._compensated = None, None, np.zeros(2)
         self._pending, self._drift, self._returned = np.zeros(2), np.zeros(2), None
+        # side -> (measured - planned (xy, yaw) while on the floor, swing window once lifted)
+        self._swing: dict[str, tuple] = {}
         import placo
 
         self._left = placo.HumanoidRobot_Side.left
@@ -121,6 +124,7 @@ class LocomotionController:
         self._upper = np.array([self.robot.get_joint(n) for n in UPPER_BODY_JOINTS])
         self._phase, self._reference, self._compensated = None, None, np.zeros(2)
         self._pending, self._drift, self._returned = np.zeros(2), np.zeros(2), None
+        self._swing = {}
 
     def step(self, env, command: np.ndarray, upper_body_targets: np.ndarray) -> np.ndarray:
         """Torques for ``scene.robot.motor_ids`` for the next control period.
@@ -158,7 +162,7 @@ class LocomotionController:
             self._walk(step, wanted)
         t2 = time.perf_counter()
         if st.mode == WALKING:
-            self._apply(self.gait.sample(self._t))
+            self._apply(self._feet_from_contact(self.gait.sample(self._t)))
         else:
             self._apply(self._stand)
         self.wbc.set_upper_body(self._slew_upper_body(upper_body_targets))
@@ -334,6 +338,47 @@ class LocomotionController:
         R = np.array([[c, s], [-s, c]])  # world -> stance frame
         local = np.clip(-pr.return_gain * (R @ self._drift), -np.asarray(pr.return_step), np.asarray(pr.return_step))
         return R.T @ local
+
+    def _feet_from_contact(self, ref: GaitSample) -> GaitSample:
+        """Foot targets that do not fight the floor (``gait.stance_feet_measured``).
+
+        A foot on the floor is where it landed, not where the plan put it (after a push the
+        two differ by 1-3 cm and a few degrees): its target is its measured position and yaw,
+        at rest, so the QP asks it for no acceleration it could only get by sliding or
+        twisting the sole. When it lifts off, that offset fades out over the swing (smoothstep)
+        and it lands on its planned footstep; without this the swing started with a jump of
+        the offset times kp, and the reaction loaded the stance sole to its edge.
+        """
+        if not self.cfg.gait.stance_feet_measured:
+            return ref
+        feet, vel = dict(ref.feet), dict(ref.feet_vel)
+        traj, t = self.gait.trajectory, self._t
+        for side in SIDES:
+            plan = ref.feet[side]
+            if ref.support[side]:
+                T = self.robot.get_T_world_frame(f"{side}_foot")
+                dyaw = float((_yaw(T) - _yaw(plan) + np.pi) % (2 * np.pi) - np.pi)
+                dxy, keep, rate = T[:2, 3] - plan[:2, 3], 1.0, 0.0
+                self._swing[side] = ((dxy, dyaw), None)
+            else:
+                offset, window = self._swing.get(side, (None, None))
+                if offset is None:
+                    continue
+                if window is None:  # lift-off: the offset fades out until touchdown
+                    window = (t, max(float(traj.get_part_t_end(t)), t + 1e-3))
+                    self._swing[side] = (offset, window)
+                (dxy, dyaw), span = offset, window[1] - window[0]
+                u = float(np.clip((t - window[0]) / span, 0.0, 1.0))
+                keep, rate = 1.0 - u * u * (3.0 - 2.0 * u), -6.0 * u * (1.0 - u) / span
+            c, sn = np.cos(keep * dyaw), np.sin(keep * dyaw)
+            T = np.array(plan, dtype=float)
+            T[:3, :3] = np.array([[c, -sn, 0.0], [sn, c, 0.0], [0.0, 0.0, 1.0]]) @ T[:3, :3]
+            T[:2, 3] += keep * dxy
+            feet[side] = T
+            v = np.array(vel[side], dtype=float)
+            v[:2] += rate * dxy
+            vel[side] = v
+        return dataclasses.replace(ref, feet=feet, feet_vel=vel)
 
     def _stand_here(self) -> None:
         feet = {s: _flat(self.robot.get_T_world_frame(f"{s}_foot")) for s in SIDES}

@@ -220,3 +220,52 @@ def test_side_push_while_walking_is_recovered(setup):
     assert st.mode == "standing"
     assert float(env.data.qpos[2]) > 0.7
     assert abs(float(env.data.qpos[1]) - y0) < 0.04
+
+
+def test_sole_corner_frames_are_the_contact_rectangle(setup):
+    from pipeline.control.locomotion.wbc import corner_frames
+
+    cfg, _, ctl, _ = setup
+    _reset(setup)
+    c = cfg.control.locomotion.solver.contact
+    r = ctl.robot
+    for side in ("left", "right"):
+        T = r.get_T_world_frame(f"{side}_foot")
+        local = [np.linalg.inv(T) @ r.get_T_world_frame(name)[:, 3] for name in corner_frames(side)]
+        assert sorted((round(p[0], 6), round(p[1], 6), round(p[2], 6)) for p in local) == sorted(
+            (round(sx * c.length / 2, 6), round(sy * c.width / 2, 6), 0.0) for sx in (1, -1) for sy in (1, -1)
+        )
+
+
+def test_single_support_yaw_moment_stays_in_the_sole_wrench_cone(setup):
+    """A stance sole can hold a yaw moment only up to mu (length + width) / 2 times its load
+    (less with tangential force or an off-centre CoP); placo's planar contact had no bound and
+    the QP asked for more, so the sole spun (docs/control.md). Asked to turn the pelvis hard on
+    one foot, the QP's stance wrench stays within the bound."""
+    cfg = setup[0]
+    env, ctl = _reset(setup)
+    c = cfg.control.locomotion.solver.contact
+    ctl.step(env, np.array([0.0, 0.0, 0.0, WALK_HEIGHT]), setup[3])
+    wbc, stand = ctl.wbc, ctl._stand
+    wbc.set_feet(stand.feet, stand.feet_vel, {"left": True, "right": False})
+    wbc.set_pelvis(stand.yaw + 0.5, WALK_HEIGHT)
+    _, ok = wbc.solve()
+    assert ok
+    w = wbc.contact_wrench("left")
+    assert w[2] > 100.0 and not np.any(wbc.contact_wrench("right"))
+    assert abs(w[5]) <= c.mu * (c.length + c.width) / 2 * w[2] + 1e-6
+    wbc.set_pelvis(stand.yaw, WALK_HEIGHT)
+
+
+def test_stance_feet_are_held_where_they_landed(setup):
+    """While walking, a foot on the floor is targeted where it is (measured xy and yaw, at rest),
+    not where the plan put it; a swinging foot's target is the plan's plus an offset fading out."""
+    _, ctl = _reset(setup)
+    _run(setup, 1.5, lambda t: (0.25, 0.0, 0.0, WALK_HEIGHT))
+    assert ctl.status.walking
+    ref = ctl._feet_from_contact(ctl.gait.sample(ctl._t))
+    for side in ("left", "right"):
+        if ref.support[side]:
+            T = ctl.robot.get_T_world_frame(f"{side}_foot")
+            assert np.allclose(ref.feet[side][:2, 3], T[:2, 3], atol=1e-9)
+            assert np.allclose(ref.feet_vel[side], 0.0)

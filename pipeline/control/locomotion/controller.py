@@ -256,8 +256,14 @@ class LocomotionController:
         else:
             gait.extend_com_plan(t)
         if gait.finished(t):
-            end = gait.sample(gait.trajectory.t_end)
-            self._stand = self._stand_sample({s: _flat(end.feet[s]) for s in SIDES})
+            if self.cfg.gait.stance_feet_measured:
+                # the feet stand where they landed: held at the plan's last footsteps (1-3 cm
+                # and a few degrees off after a walk), the standing QP dragged them there and a
+                # reach that followed twisted the robot on its soles
+                self._stand_here()
+            else:
+                end = gait.sample(gait.trajectory.t_end)
+                self._stand = self._stand_sample({s: _flat(end.feet[s]) for s in SIDES})
             gait.trajectory = None
             gait.com_plan = None
             self.status.mode = STANDING

@@ -21,6 +21,7 @@ from pipeline.artifacts.mcap_episode import read_episode, write_episode
 from pipeline.control.action import ACTION_NAMES
 from pipeline.control.observation import state_names
 from pipeline.sim.env import SimEnv
+from pipeline.sim.recorder import QPOS, transforms_from_qpos
 from pipeline.sim.replay import replay_frames
 
 
@@ -85,6 +86,9 @@ def write_dataset(
         for k, (src, r) in enumerate(bar):
             render_s += r.render_s
             episode = read_episode(src)
+            if episode.transforms is None:  # trials record states only (pipeline/generate/trial.py)
+                qpos = episode.streams[QPOS]
+                episode.transforms = transforms_from_qpos(env.model, qpos.t, qpos.data)
             for cam in render.cameras:
                 episode.images[cam] = ImageStream(r.times, r.images[cam], cam)
             episode.meta.extra["dataset_index"] = k

@@ -150,7 +150,10 @@ class TrialRunner:
         result = TrialResult(trial, seed, False, "")
         t0 = env.time
         with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
-            rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data))
+            # No /tf while the trial runs: an accepted trial gets it when rendered (with its camera
+            # frames, pipeline/generate/dataset.py), a kept rejected one at its end.
+            rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data),
+                               transforms=False)  # fmt: skip
             c.on_tick[:] = [rec]
             rec(env)
             done: set[str] = set()
@@ -173,6 +176,8 @@ class TrialRunner:
                     self._fail(settle, result, ["settle"])
                 else:
                     result.reason = self._why_false()
+            if not result.accepted and self.gen.keep_rejected:
+                rec.rec.write_transforms()
             result.sim_s = env.time - t0
             result.frames = rec.frames
             meta.extra.update(accepted=result.accepted, reason=result.reason, detail=result.detail)

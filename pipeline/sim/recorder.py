@@ -5,7 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from pipeline.artifacts.episode import EpisodeMeta
+from pipeline.artifacts.episode import EpisodeMeta, TransformStream
 from pipeline.artifacts.mcap_episode import EpisodeWriter
 from pipeline.control.action import ACTION_NAMES
 from pipeline.sim.env import SimEnv
@@ -42,9 +42,18 @@ def episode_meta(env: SimEnv, cfg_dict: dict, seed: int, extra: dict | None = No
 
 
 class StateRecorder:
-    """Writes qpos/qvel/ctrl streams, body transforms and (optionally) actions."""
+    """Writes qpos/qvel/ctrl streams, body transforms and (optionally) actions.
 
-    def __init__(self, writer: EpisodeWriter, env: SimEnv):
+    Args:
+        writer: the open episode writer.
+        env: the environment.
+        transforms: write ``/tf`` with every state. Off, the states are kept and
+            ``write_transforms`` adds it later (or never): body poses follow from qpos by
+            forward kinematics, so an episode that may be discarded (a generation trial) skips
+            their encoding, a fifth of the recording's cost.
+    """
+
+    def __init__(self, writer: EpisodeWriter, env: SimEnv, transforms: bool = True):
         m = env.model
         self.w, self.env = writer, env
         self.qpos_names = qpos_names(m)
@@ -52,13 +61,26 @@ class StateRecorder:
         self.ctrl_names = _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu, "act")
         self.body_ids = list(range(1, m.nbody))
         self.body_names = [m.body(i).name for i in self.body_ids]
+        self.transforms = transforms
+        self._states: list[tuple[float, np.ndarray]] = []
 
     def record_state(self) -> None:
         d, t = self.env.data, self.env.time
         self.w.add_stream_sample(QPOS, t, d.qpos, names=self.qpos_names)
         self.w.add_stream_sample(QVEL, t, d.qvel, names=self.qvel_names)
         self.w.add_stream_sample(CTRL, t, d.ctrl, names=self.ctrl_names)
-        self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
+        if self.transforms:
+            self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
+        else:
+            self._states.append((t, d.qpos.copy()))
+
+    def write_transforms(self) -> None:
+        """Adds ``/tf`` for the states recorded without it (forward kinematics of their qpos)."""
+        if self._states:
+            t = np.array([s[0] for s in self._states])
+            tf = transforms_from_qpos(self.env.model, t, np.stack([s[1] for s in self._states]))
+            self.w.add_transforms(tf)
+            self._states.clear()
 
     def record_action(self, action: np.ndarray) -> None:
         self.w.add_stream_sample(ACTION, self.env.time, action, names=ACTION_NAMES)
@@ -72,10 +94,12 @@ class RateRecorder:
         env: the environment.
         action: returns the current hybrid action vector.
         on_state: called with the env at every recorded state (e.g. a success evaluator).
+        transforms: see ``StateRecorder``.
     """
 
-    def __init__(self, writer: EpisodeWriter, env: SimEnv, action, on_state=None):
-        self.rec, self.env, self.action, self.on_state = StateRecorder(writer, env), env, action, on_state
+    def __init__(self, writer: EpisodeWriter, env: SimEnv, action, on_state=None, transforms: bool = True):
+        self.rec = StateRecorder(writer, env, transforms)
+        self.env, self.action, self.on_state = env, action, on_state
         sim = env.scene.sim_cfg
         self.state_dt, self.action_dt = 1.0 / sim.state_hz, 1.0 / sim.dataset_hz
         self.next_state = self.next_action = env.time
@@ -91,6 +115,19 @@ class RateRecorder:
         if env.time + 1e-9 >= self.next_action:
             self.rec.record_action(self.action())
             self.next_action += self.action_dt
+
+
+def transforms_from_qpos(model, t: np.ndarray, qpos: np.ndarray) -> TransformStream:
+    """``/tf`` of every body but the world at each [N, nq] ``qpos`` (forward kinematics), as
+    ``StateRecorder`` writes it."""
+    data = mujoco.MjData(model)
+    ids = list(range(1, model.nbody))
+    pos, quat = np.empty((len(t), len(ids), 3)), np.empty((len(t), len(ids), 4))
+    for i, q in enumerate(qpos):
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        pos[i], quat[i] = data.xpos[ids], data.xquat[ids]
+    return TransformStream(t, [model.body(i).name for i in ids], pos, quat)
 
 
 def qpos_names(m) -> list[str]:

@@ -65,6 +65,12 @@ class WholeBodyController:
         self._object_bodies = {
             b for e in self.scene.entities.values() if e.free_qpos_adr is not None for b in e.subtree_body_ids
         }
+        nb = self.scene.model.nbody
+        self._robot_mask = _mask(nb, self.scene.robot.body_ids.tolist())
+        self._entity_mask = _mask(nb, self._entity_bodies)
+        self._object_mask = _mask(nb, self._object_bodies)
+        self._contact_ok_mask = _mask(nb, self._contact_ok)
+        self._carry_ok_mask = _mask(nb, self._carry_ok)
         self.on_tick: list[Callable[[SimEnv], None]] = []
         # The last commanded palm targets (world): a squeeze stays a squeeze when a
         # following motion is given relative to them.
@@ -116,17 +122,19 @@ class WholeBodyController:
 
     def _unexpected_contact(self) -> str:
         m, d = self.scene.model, self.env.data
-        robot = set(self.scene.robot.body_ids.tolist())
+        if d.ncon == 0:
+            return ""
+        # Vectorised over the contacts (this runs every control tick): robot body against a
+        # task entity, unless the robot body may touch, or carries what it touches.
+        b = m.geom_bodyid[d.contact.geom[: d.ncon]]  # [ncon, 2]
         carrying = bool(np.any(self.action.grasp > 0))
-        for i in range(d.ncon):
-            c = d.contact[i]
-            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
-            for rb, eb in ((b1, b2), (b2, b1)):
-                if rb not in robot or eb not in self._entity_bodies or rb in self._contact_ok:
-                    continue
-                if carrying and eb in self._object_bodies and rb in self._carry_ok:
-                    continue  # a carried object rests on the forearms
-                return f"{m.body(rb).name} touched {m.body(eb).name}"
+        for rb, eb in ((b[:, 0], b[:, 1]), (b[:, 1], b[:, 0])):
+            bad = self._robot_mask[rb] & self._entity_mask[eb] & ~self._contact_ok_mask[rb]
+            if carrying:
+                bad &= ~(self._object_mask[eb] & self._carry_ok_mask[rb])  # a carried object rests on the forearms
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                return f"{m.body(int(rb[i])).name} touched {m.body(int(eb[i])).name}"
         return ""
 
     def _run(
@@ -322,6 +330,12 @@ class WholeBodyController:
             self.action.command[3] = h0 + s * (h1 - h0)
 
         return self._run(duration + settle_s, update=update)
+
+
+def _mask(n: int, ids) -> np.ndarray:
+    out = np.zeros(n, bool)
+    out[np.asarray(sorted(int(i) for i in ids if int(i) >= 0), dtype=int)] = True
+    return out
 
 
 def _side(site: str) -> str:

@@ -204,3 +204,25 @@ def test_shards_run_as_separate_jobs_then_merge(annotated, tmp_path):
     generate_demos.run(load_config(*common), paths)
     stats = json.loads(paths.generate_demos.stats.read_text())
     assert stats["accepted"] == 1 and load_results(paths.generate_demos.trials).keys() == shard_runs.keys()
+
+
+def test_episodes_carry_body_transforms_from_their_states(generated, scenes):
+    """Trials record states only; the rendered episode has /tf, the bodies' forward kinematics
+    of its recorded qpos (what Foxglove shows and the HOI model reads)."""
+    import mujoco
+
+    from pipeline.artifacts.mcap_episode import read_episode
+    from pipeline.generate.run import trial_mcap
+
+    episode = read_episode(sorted(generated.episodes.glob("*.mcap"))[0])
+    tf, qpos = episode.transforms, episode.streams["/state/qpos"]
+    assert tf is not None and np.array_equal(tf.t, qpos.t)
+    model = scenes(TASK)[1].model
+    data = mujoco.MjData(model)
+    k = len(tf.t) // 2
+    data.qpos[:] = qpos.data[k]
+    mujoco.mj_kinematics(model, data)
+    for name in ("pelvis", "right_wrist_yaw_link"):
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+        assert np.allclose(tf.pos[k, tf.names.index(name)], data.xpos[body])
+    assert read_episode(trial_mcap(generated.trials, int(episode.meta.extra["trial"]))).transforms is None

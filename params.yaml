@@ -673,7 +673,7 @@ annotate_skills:
   contact_dist_kinematic: 0.03
   rest_speed: 0.02
   min_rest: 3
-  walk_speed: 0.05
+  walk_speed: 0.08
   min_gap: 3
   object_speed: 0.02
   overrides: {}

@@ -488,6 +488,9 @@ control:
       com_join_tolerance: 0.01
       com_feedforward_max_speed: 0.3
       stance_feet_measured: true
+      stance_feet_measured_from:
+      - 0.01
+      - 2.0
     solver:
       feet:
         kp: 300.0

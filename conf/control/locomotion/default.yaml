@@ -27,6 +27,7 @@ gait:
   com_join_tolerance: 0.01
   com_feedforward_max_speed: 0.3  # lateral CoM acceleration feed-forward below it (see gait.py)
   stance_feet_measured: true  # a stance foot's target is where it is; its offset fades out in the swing
+  stance_feet_measured_from: [0.01, 2.0]  # m, deg: only a foot that landed this far off its footstep
 solver:
   feet: {kp: 300.0, weight: 10.0}
   # hybrid: planar contact in double support, four corner point contacts (friction pyramids,

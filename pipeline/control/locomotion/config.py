@@ -35,6 +35,8 @@ class GaitConfig:
     com_join_tolerance: float = MISSING  # m of DCM difference below which that plan has joined placo's
     com_feedforward_max_speed: float = MISSING  # m/s, forward speed above which no CoM acceleration is fed forward
     stance_feet_measured: bool = MISSING  # feet on the floor are held where they are, not where planned
+    # [m, deg]: ... when they landed further than this (position or yaw) from their footstep
+    stance_feet_measured_from: list[float] = MISSING
 
 
 @dataclass

@@ -104,6 +104,8 @@ class LocomotionController:
         self._pending, self._drift, self._returned = np.zeros(2), np.zeros(2), None
         # side -> (measured - planned (xy, yaw) while on the floor, swing window once lifted)
         self._swing: dict[str, tuple] = {}
+        # side -> whether this stance holds the foot where it landed (decided at touchdown)
+        self._held: dict[str, bool] = {}
         import placo
 
         self._left = placo.HumanoidRobot_Side.left
@@ -124,7 +126,7 @@ class LocomotionController:
         self._upper = np.array([self.robot.get_joint(n) for n in UPPER_BODY_JOINTS])
         self._phase, self._reference, self._compensated = None, None, np.zeros(2)
         self._pending, self._drift, self._returned = np.zeros(2), np.zeros(2), None
-        self._swing = {}
+        self._swing, self._held = {}, {}
 
     def step(self, env, command: np.ndarray, upper_body_targets: np.ndarray) -> np.ndarray:
         """Torques for ``scene.robot.motor_ids`` for the next control period.
@@ -348,12 +350,15 @@ class LocomotionController:
     def _feet_from_contact(self, ref: GaitSample) -> GaitSample:
         """Foot targets that do not fight the floor (``gait.stance_feet_measured``).
 
-        A foot on the floor is where it landed, not where the plan put it (after a push the
-        two differ by 1-3 cm and a few degrees): its target is its measured position and yaw,
+        A foot that landed off its footstep (after a push the two differ by 1-3 cm and a few
+        degrees; ``gait.stance_feet_measured_from``) is where it landed, not where the plan put
+        it: its target is its measured position and yaw,
         at rest, so the QP asks it for no acceleration it could only get by sliding or
         twisting the sole. When it lifts off, that offset fades out over the swing (smoothstep)
         and it lands on its planned footstep; without this the swing started with a jump of
-        the offset times kp, and the reaction loaded the stance sole to its edge.
+        the offset times kp, and the reaction loaded the stance sole to its edge. A foot that
+        landed on its footstep stays on the plan: held where it is, the small slips of an
+        ordinary walk added up (the last walk to a table overshot by 8 cm, not 5).
         """
         if not self.cfg.gait.stance_feet_measured:
             return ref
@@ -365,8 +370,15 @@ class LocomotionController:
                 T = self.robot.get_T_world_frame(f"{side}_foot")
                 dyaw = float((_yaw(T) - _yaw(plan) + np.pi) % (2 * np.pi) - np.pi)
                 dxy, keep, rate = T[:2, 3] - plan[:2, 3], 1.0, 0.0
+                if side not in self._held:  # decided once per stance, at touchdown
+                    lim_xy, lim_yaw = self.cfg.gait.stance_feet_measured_from
+                    self._held[side] = bool(np.hypot(*dxy) > lim_xy or abs(dyaw) > np.radians(lim_yaw))
+                if not self._held[side]:  # landed on its footstep: the plan holds it there
+                    self._swing[side] = (None, None)
+                    continue
                 self._swing[side] = ((dxy, dyaw), None)
             else:
+                self._held.pop(side, None)
                 offset, window = self._swing.get(side, (None, None))
                 if offset is None:
                     continue

@@ -258,14 +258,26 @@ def test_single_support_yaw_moment_stays_in_the_sole_wrench_cone(setup):
 
 
 def test_stance_feet_are_held_where_they_landed(setup):
-    """While walking, a foot on the floor is targeted where it is (measured xy and yaw, at rest),
-    not where the plan put it; a swinging foot's target is the plan's plus an offset fading out."""
+    """While walking, a foot that landed off its footstep (beyond gait.stance_feet_measured_from)
+    is targeted where it is (measured xy and yaw, at rest), not where the plan put it; one that
+    landed on it stays on the plan."""
     _, ctl = _reset(setup)
     _run(setup, 1.5, lambda t: (0.25, 0.0, 0.0, WALK_HEIGHT))
     assert ctl.status.walking
-    ref = ctl._feet_from_contact(ctl.gait.sample(ctl._t))
-    for side in ("left", "right"):
-        if ref.support[side]:
-            T = ctl.robot.get_T_world_frame(f"{side}_foot")
-            assert np.allclose(ref.feet[side][:2, 3], T[:2, 3], atol=1e-9)
-            assert np.allclose(ref.feet_vel[side], 0.0)
+    plan = ctl.gait.sample(ctl._t)
+    limits = list(ctl.cfg.gait.stance_feet_measured_from)
+    try:
+        for lim, held in (([0.0, 0.0], True), ([1.0, 90.0], False)):  # every landing is off / on
+            ctl.cfg.gait.stance_feet_measured_from = lim
+            ctl._held.clear()
+            ref = ctl._feet_from_contact(plan)
+            stance = [s for s in ("left", "right") if ref.support[s]]
+            assert stance
+            for side in stance:
+                T = ctl.robot.get_T_world_frame(f"{side}_foot")
+                want = T[:2, 3] if held else plan.feet[side][:2, 3]
+                assert np.allclose(ref.feet[side][:2, 3], want, atol=1e-9)
+                if held:
+                    assert np.allclose(ref.feet_vel[side], 0.0)
+    finally:
+        ctl.cfg.gait.stance_feet_measured_from = limits

@@ -3,10 +3,12 @@ physics measured in the same run.
 
 For each task: run its scripted source demo and the annotation into a scratch artifacts root,
 then ``--trials`` generation trials (trial indices 0..N-1, the stage's own seeds; no camera
-rendering, which only accepted demos need and the stage reports separately). On the same scene
-the bare controller (the facade walking to the first skill's stance and standing, no IK,
-collision checks, recording or success checks) gives the controlled real-time factor, and raw
-``mj_step`` replaying its controls gives physics throughput.
+rendering, which only accepted demos need and the stage reports separately). The bare
+controller then replays the recorded hybrid actions of up to three accepted trials from their
+recorded initial states (the same walks, reaches and grasps through the facade, without IK,
+planning, collision checks, recording or success checks): its real-time factor is the cost of
+controlled physics for the same motions, and raw ``mj_step`` replaying its controls gives
+physics throughput.
 
 ``efficiency`` = generation's simulated seconds per wall second / the bare controller's
 real-time factor (1.0: planning, IK, collision checks and recording cost nothing).
@@ -32,20 +34,19 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from benchmarks.report import write_result  # noqa: E402
+from pipeline.artifacts.mcap_episode import read_episode  # noqa: E402
 from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
-from pipeline.artifacts.skills_file import read_skills  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.control.facade.controller import WholeBodyController  # noqa: E402
-from pipeline.generate.adapt import object_pose, plans_from_skills, world_stance  # noqa: E402
-from pipeline.generate.run import prepare_trials_dir, run_trials  # noqa: E402
+from pipeline.generate.run import prepare_trials_dir, run_trials, trial_mcap  # noqa: E402
 from pipeline.paths import TASKS_DIR  # noqa: E402
 from pipeline.sim.env import SimEnv  # noqa: E402
+from pipeline.sim.recorder import ACTION, QPOS, QVEL  # noqa: E402
 from pipeline.sim.scene import build_scene  # noqa: E402
 from stages import annotate_skills, generate_demos, source_demo  # noqa: E402
 
-STAND_S = 2.0  # s the bare controller stands after its walk
-REPEATS = 3
+REPLAYS = 3  # accepted trials the bare controller replays
 
 
 def load(task: str, profile: str, trials: int):
@@ -55,49 +56,52 @@ def load(task: str, profile: str, trials: int):
     return validate(cfg, "conf/", choices=choices, overrides=overrides)
 
 
-def bare_controller(cfg, paths: ArtifactPaths) -> dict:
-    """The facade alone on the task's scene: walk to the first skill's nominal stance, stand.
-    Returns its real-time factor and raw mj_step's on the same controls."""
+def bare_controller(cfg, episodes: list[Path]) -> dict:
+    """The facade alone replaying accepted trials' recorded hybrid actions (the same walks,
+    stances, reaches and grasps, at the dataset rate) from their recorded initial states: no
+    IK, planning, collision checks, recording or success checks. Returns its real-time factor
+    and raw mj_step's on the same controls (the same motion mix as generation, so efficiency
+    compares like with like; a separate walk-and-stand reference favoured tasks that mostly
+    stand)."""
     env = SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
-    env.reset(None)
-    plans = plans_from_skills(read_skills(paths.annotate_skills.skills))
-    lead = next(iter(plans.values()))
-    pos, rot = object_pose(env.model, env.data, lead.object)
-    goal = world_stance(lead, pos, rot)
     controller = WholeBodyController(env, cfg)
-    start = mujoco.MjData(env.model)
-    mujoco.mj_copyData(start, env.model, env.data)
     ctrls: list[np.ndarray] = []
-
-    def log(e: SimEnv) -> None:
-        ctrls.append(e.data.ctrl.copy())
-
-    controller.on_tick.append(log)
-    sim_s = wall = 0.0
+    controller.on_tick[:] = [lambda e: ctrls.append(e.data.ctrl.copy())]
+    per_tick = max(1, round(cfg.sim.physics_hz / cfg.sim.control_hz))
+    dt = 1.0 / cfg.sim.dataset_hz
+    sim_s = wall = raw_sim = raw_wall = 0.0
     status = []
-    for _ in range(REPEATS):  # a few walks: one is too short to time on a busy machine
-        env.reset(None)
+    for path in episodes:
+        ep = read_episode(path)
+        env.reset(ep.meta.seed)  # the trial's fixture layout
+        env.data.qpos[:] = ep.streams[QPOS].data[0]
+        env.data.qvel[:] = ep.streams[QVEL].data[0]
+        mujoco.mj_forward(env.model, env.data)
         controller.reset()
+        start = mujoco.MjData(env.model)
+        mujoco.mj_copyData(start, env.model, env.data)
         ctrls.clear()
         t0, w0 = env.time, time.perf_counter()
-        status.append(controller.walk_to(*goal, timeout_s=cfg.generate_demos.walk_timeout_s).status)
-        controller.stand(STAND_S)
+        result = None
+        for action in ep.streams[ACTION].data:
+            result = controller.act(action, dt)
+            if not result.ok:  # open loop, a replay may end early; its time still counts
+                break
         wall += time.perf_counter() - w0
         sim_s += env.time - t0
-    # Raw physics: the same controls, one mj_step each physics step, nothing else.
-    per_tick = max(1, round(cfg.sim.physics_hz / cfg.sim.control_hz))
-    data = mujoco.MjData(env.model)
-    w0 = time.perf_counter()
-    for _ in range(REPEATS):
+        status.append(result.status if result is not None else "empty")
+        data = mujoco.MjData(env.model)
         mujoco.mj_copyData(data, env.model, start)
+        w0 = time.perf_counter()
         for u in ctrls:
             data.ctrl[:] = u
             for _ in range(per_tick):
                 mujoco.mj_step(env.model, data)
-    raw_wall = time.perf_counter() - w0
-    raw_sim = REPEATS * len(ctrls) * per_tick * env.model.opt.timestep
-    return {"walk_status": status, "sim_s": sim_s, "wall_s": wall, "rtf": sim_s / wall,
-            "raw_rtf": raw_sim / raw_wall}  # fmt: skip
+        raw_wall += time.perf_counter() - w0
+        raw_sim += len(ctrls) * per_tick * env.model.opt.timestep
+    controller.on_tick.clear()
+    return {"episodes": len(episodes), "replay_status": status, "sim_s": sim_s, "wall_s": wall,
+            "rtf": sim_s / wall if wall else None, "raw_rtf": raw_sim / raw_wall if raw_wall else None}  # fmt: skip
 
 
 def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
@@ -107,7 +111,6 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     source_demo.run(cfg, paths)
     annotate_skills.run(cfg, paths)
     prep_s = time.perf_counter() - w0
-    before = bare_controller(cfg, paths)
     out = root / task / "bench_trials"
     prepare_trials_dir(out, "benchmark")
     make = functools.partial(generate_demos.build_runner, cfg, str(paths.annotate_skills.skills),
@@ -115,10 +118,8 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     cpu0, w0 = time.process_time(), time.perf_counter()
     results = run_trials(make, out, cfg.generate_demos)
     cpu_min, wall = (time.process_time() - cpu0) / 60.0, time.perf_counter() - w0
-    # Timed before and after the trials: on a shared machine the load drifts during a run.
-    after = bare_controller(cfg, paths)
-    bare = {"before": before, "after": after, "rtf": 0.5 * (before["rtf"] + after["rtf"]),
-            "raw_rtf": 0.5 * (before["raw_rtf"] + after["raw_rtf"])}  # fmt: skip
+    accepted_files = [trial_mcap(out, i) for i in sorted(results) if results[i].accepted][:REPLAYS]
+    bare = bare_controller(cfg, accepted_files)
     rs = [results[i] for i in sorted(results)]
     accepted = sum(r.accepted for r in rs)
     sim_s = sum(r.sim_s for r in rs)
@@ -135,7 +136,7 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
         "success_rate": accepted / len(rs),
         "demos_per_cpu_min": accepted / cpu_min,
         "physics_share": physics / trial_wall,
-        "efficiency": gen_rtf / bare["rtf"],
+        "efficiency": gen_rtf / bare["rtf"] if bare["rtf"] else None,
         "generation_rtf": gen_rtf,
         "sim_s_per_trial": sim_s / len(rs),
         "wall_s_per_trial": trial_wall / len(rs),

@@ -33,7 +33,7 @@ MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this clo
 
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
-           "predicate_false")  # fmt: skip
+           "predicate_false", "error")  # fmt: skip
 
 
 @dataclass
@@ -156,26 +156,14 @@ class TrialRunner:
                                transforms=False)  # fmt: skip
             c.on_tick[:] = [rec]
             rec(env)
-            done: set[str] = set()
-            while len(done) < len(self.dag.nodes):
-                frontier = [n for n in self.dag.frontier(done)]
-                group = next((g for g in self.dag.groups if frontier[0] in g), [frontier[0]])
-                group = [n for n in group if n in frontier] or [frontier[0]]
-                ok = self._run_group(group, rng, result)
-                done |= set(group)
-                if not ok:
-                    break
-            if not result.reason:
-                self._run_tail(group, result)
-            if not result.reason:
-                settle = c.stand(self.gen.settle_s)
-                success = self.evaluator.result()
-                if success.ever:
-                    result.accepted = True
-                elif not settle.ok:  # cut short (a contact, a fall): judged with the object still moving
-                    self._fail(settle, result, ["settle"])
-                else:
-                    result.reason = self._why_false()
+            try:
+                self._run_skills(rng, result)
+            except (RuntimeError, FloatingPointError) as exc:
+                # A solver that raises (placo's planners, MuJoCo's warnings as errors) rejects this
+                # trial only: the same seed would raise again, so a run that stopped here could
+                # never finish. stats.json counts these under "error".
+                result.accepted, result.reason = False, "error"
+                result.detail = f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
             if not result.accepted and self.gen.keep_rejected:
                 rec.rec.write_transforms()
             result.sim_s = env.time - t0
@@ -183,6 +171,27 @@ class TrialRunner:
             meta.extra.update(accepted=result.accepted, reason=result.reason, detail=result.detail)
         c.on_tick.clear()
         return result
+
+    def _run_skills(self, rng, result: TrialResult) -> None:
+        """The skill DAG's frontiers in order, the tail, the settle and the verdict."""
+        c, done = self.controller, set()
+        while len(done) < len(self.dag.nodes):
+            frontier = [n for n in self.dag.frontier(done)]
+            group = next((g for g in self.dag.groups if frontier[0] in g), [frontier[0]])
+            group = [n for n in group if n in frontier] or [frontier[0]]
+            ok = self._run_group(group, rng, result)
+            done |= set(group)
+            if not ok:
+                return
+        if not self._run_tail(group, result):
+            return
+        settle = c.stand(self.gen.settle_s)
+        if self.evaluator.result().ever:
+            result.accepted = True
+        elif not settle.ok:  # cut short (a contact, a fall): judged with the object still moving
+            self._fail(settle, result, ["settle"])
+        else:
+            result.reason = self._why_false()
 
     def _why_false(self) -> str:
         """A trial that ran to the end without success: an object that started off the floor

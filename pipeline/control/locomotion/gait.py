@@ -148,13 +148,16 @@ class GaitPlanner:
         elif self.recovering(t):
             # placo replans from its own CoM plan, which is not the reference while recovering
             seed = (self.com_plan.pos(t), self.com_plan.vel(t), self.com_plan.acc(t))
-        new = self.wpg.replan(supports, traj, t)
-        if not new.replan_success and dcm_offset is not None:
+        new = self._replan(supports, traj, t)
+        if (new is None or not new.replan_success) and dcm_offset is not None:
             # a large footstep shift can make placo's hard ZMP-in-support constraints infeasible
             # from its planned CoM state; its soft variant (weight 1000) still plans it
             self.wpg.soft = True
-            new = self.wpg.replan(supports, traj, t)
+            new = self._replan(supports, traj, t)
             self.wpg.soft = False
+        if new is None:  # placo raised: the plan it has stays, replanning is tried again later
+            self._last_replan = t
+            return False
         self.trajectory = new
         if not new.replan_success:
             # placo could not plan its CoM and returned the old trajectory, trimmed: the old
@@ -173,6 +176,16 @@ class GaitPlanner:
         self._last_replan, self._planned_for = t, wanted
         self.replans += 1
         return True
+
+    def _replan(self, supports, traj, t: float):
+        """placo's replan, or None where it raises: its trunk-yaw spline rejects a replan
+        whose supports start before its last knot (seen once in 20 push_shelf_forward trials:
+        "Trying to add a point in a cublic spline before a previous one"), which used to end the
+        whole generation run."""
+        try:
+            return self.wpg.replan(supports, traj, t)
+        except RuntimeError:
+            return None
 
     def sample(self, t: float) -> GaitSample:
         placo, traj = self._placo, self.trajectory

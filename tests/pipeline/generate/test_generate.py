@@ -226,3 +226,21 @@ def test_episodes_carry_body_transforms_from_their_states(generated, scenes):
         body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
         assert np.allclose(tf.pos[k, tf.names.index(name)], data.xpos[body])
     assert read_episode(trial_mcap(generated.trials, int(episode.meta.extra["trial"]))).transforms is None
+
+
+def test_a_solver_that_raises_rejects_only_its_trial(annotated, tmp_path, monkeypatch):
+    """placo raising inside a trial (a planner's spline, seen once in 20 trials) is that trial's
+    failure, "error" with the message, not the end of the run: the same seed would raise again."""
+    cfg = load_config(f"task={TASK}", "profile=smoke")
+    paths = ArtifactPaths(annotated, TASK)
+    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("Trying to add a point in a cublic spline before a previous one")
+
+    monkeypatch.setattr(runner.controller, "walk_to", boom)
+    result = runner.run(0, tmp_path / "trial.mcap")
+    assert not result.accepted and result.reason == "error"
+    assert "cublic spline" in result.detail
+    monkeypatch.undo()
+    assert runner.run(1, tmp_path / "next.mcap").reason != "error"

@@ -111,10 +111,13 @@ demo:
     - {label: detour, walk_to: {object: obstacle, pos: [0.60, -0.80], yaw_deg: 180.0}}
     # World ~(1.00, 0.80): past the shelf's back (x 0.86), still left of it.
     - {label: detour, walk_to: {object: obstacle, pos: [-0.30, -0.80], yaw_deg: 180.0}}
-    # drill_lift's stance 3 cm further back: 0.37 m behind the drill, 0.14 m to its left. At the
-    # table's left end a sampled table yaw brings the edge up to 4 cm closer than at its
-    # middle, and this short last walk overshoots by ~5 cm (a thigh touched the top from 0.34).
-    - {label: approach, walk_to: {object: drill, pos: [-0.37, 0.14], yaw_deg: 0.0}}
+    # Aimed 0.40 m behind the drill, 0.14 m to its left; this short last walk overshoots by
+    # ~3-5 cm, so the source stands ~0.37 m behind it (drill_lift's stance 3 cm further back).
+    # At the table's left end a sampled table yaw brings the edge up to 4 cm closer than at its
+    # middle, and the right thigh is beside the table's leg: aimed at 0.37 the source stood at
+    # 0.344 and 3 of 20 generated walks put the thigh into the leg (18/20 accepted aimed at 0.40,
+    # 13/20 at 0.37).
+    - {label: approach, walk_to: {object: drill, pos: [-0.40, 0.14], yaw_deg: 0.0}}
     # Above and behind the drill first, so the hand never sweeps through it.
     - {label: raise, reach: {object: drill, palms: {right_palm: [-0.111, -0.06, 0.311]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.04}}
     - {label: pre_contact, reach: {object: drill, palms: {right_palm: [-0.011, -0.02, 0.261]}, orient: {right_palm: [0.0, 60.0, 0.0]}}}

@@ -4,11 +4,12 @@ HumanoidRobot wants), written once to a cache file and loaded with ``placo.Flags
 from __future__ import annotations
 
 import hashlib
-import os
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
+from pipeline.artifacts.atomic import write_text_atomic
 from pipeline.paths import resolve
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.robot_spec import load_robot_spec
@@ -16,13 +17,6 @@ from pipeline.sim.robot_spec import load_robot_spec
 CACHE = "assets/cache/placo"
 # placo's MJCF loader puts the root at the MJCF's pelvis height; base z is relative to it.
 PLACO_BASE_OFFSET = 0.793
-
-
-def _quat_rotate(q, v) -> np.ndarray:
-    """Rotate ``v`` by the unit quaternion ``q`` (w, x, y, z)."""
-    w, u = float(q[0]), np.asarray(q[1:], float)
-    v = np.asarray(v, float)
-    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
 
 
 Frames = dict[str, tuple[str, list[float]]]
@@ -38,16 +32,16 @@ def placo_mjcf(robot: RobotConfig, frames: Frames | None = None) -> Path:
     spec = load_robot_spec(robot)
     for name, (ref, offset) in sorted((frames or {}).items()):
         site = spec.site(ref)
-        pos = np.asarray(site.pos, float) + _quat_rotate(site.quat, offset)
+        rotated = np.zeros(3)
+        mujoco.mju_rotVecQuat(rotated, np.asarray(offset, float), np.asarray(site.quat, float))
+        pos = np.asarray(site.pos, float) + rotated
         site.parent.add_site(name=name, pos=pos, quat=site.quat, size=[0.005, 0.005, 0.005], group=5)
     xml = spec.to_xml()
     digest = hashlib.sha256(xml.encode()).hexdigest()[:16]
     out = resolve(CACHE) / f"{robot.name}-{digest}.xml"
     if not out.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
-        tmp.write_text(xml)
-        os.replace(tmp, out)
+        write_text_atomic(out, xml)
     return out
 
 

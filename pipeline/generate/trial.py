@@ -165,7 +165,7 @@ class TrialRunner:
                 result.accepted, result.reason = False, "error"
                 result.detail = f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
             if not result.accepted and self.gen.keep_rejected:
-                rec.rec.write_transforms()
+                rec.write_transforms()
             result.sim_s = env.time - t0
             result.frames = rec.frames
             meta.extra.update(accepted=result.accepted, reason=result.reason, detail=result.detail)

@@ -105,6 +105,10 @@ class RateRecorder:
         self.next_state = self.next_action = env.time
         self.frames = 0
 
+    def write_transforms(self) -> None:
+        """See ``StateRecorder.write_transforms``."""
+        self.rec.write_transforms()
+
     def __call__(self, env: SimEnv) -> None:
         if env.time + 1e-9 >= self.next_state:
             self.rec.record_state()

@@ -284,8 +284,7 @@ class WholeBodyController:
                 # A start the IK only misses (no collision) by less than max_ik_error is tracked
                 # as a later step would be: a replay's targets are the source's commanded poses,
                 # which another grip or a stance a few cm off can put just out of reach.
-                missed = sol.reason.startswith("unreachable") and bool(sol.position_errors)
-                near = missed and max(sol.position_errors.values()) <= rf.max_ik_error
+                near = sol.missed and max(sol.position_errors.values()) <= rf.max_ik_error
                 if not (sol.success or near):
                     return MotionResult(UNREACHABLE, sol.reason, details={"step": k, "tried": sol.tried})
                 joint_set = sol.joint_set

@@ -48,6 +48,8 @@ class IKResult:
     orientation_errors_deg: dict[str, float] = field(default_factory=dict)
     reason: str = ""
     tried: list[str] = field(default_factory=list)
+    # failed only by palm distance (no collision or infeasible QP): ``position_errors`` say by how much
+    missed: bool = False
 
 
 def _rot_err_deg(a: np.ndarray, b: np.ndarray) -> float:
@@ -311,10 +313,12 @@ class WholeBodyIK:
                 best = result
         assert best is not None, "conf/control/ik: joint_sets is empty"
         worst = max(best.position_errors.values(), default=math.inf)
-        best.reason = best.reason or (
-            f"unreachable: palm error {worst:.3f} m > {self.cfg.position_tolerance} m "
-            f"with every joint set ({', '.join(tried)})"
-        )
+        if not best.reason:
+            best.missed = bool(best.position_errors)
+            best.reason = (
+                f"unreachable: palm error {worst:.3f} m > {self.cfg.position_tolerance} m "
+                f"with every joint set ({', '.join(tried)})"
+            )
         best.tried = tried
         return best
 

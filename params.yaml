@@ -717,6 +717,7 @@ train_dit:
     hand_contact_m: 0.05
     foot_contact_m: 0.02
     holdout_every: 3
+    normalize: per_task
   keyactions:
     enabled: true
     threshold: 0.2
@@ -763,6 +764,9 @@ train_dit:
     weight_decay: 0.0
     grad_clip: 1.0
     ema_decay: 0.999
+    lr_schedule: constant
+    warmup_steps: 200
+    min_lr_ratio: 0.05
     log_every: 50
     checkpoint_every: 500
     resume: true

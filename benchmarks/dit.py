@@ -58,7 +58,8 @@ def _model(tc, corpus, keyactions, steps: int, seed: int, window=None):
     like = next(iter(corpus.values())).train[0]
     shape = DitShape(samples[0].x.shape[1], tc.window.keys, tc.text.dim, tc.bps.points)
     names = {"joint_names": like.joint_names, "keypoint_names": like.keypoint_names}
-    gen = HoiGenerator(tc.model, tc.diffusion, window, shape, Normalizer.fit(samples), ctx, basis, names)
+    norm = Normalizer.fit(samples, tc.data.normalize)
+    gen = HoiGenerator(tc.model, tc.diffusion, window, shape, norm, ctx, basis, names)
     cfg = dataclasses.replace(tc.train, steps=steps, resume=False)
     with tempfile.TemporaryDirectory() as tmp:
         result = train(gen, samples, cfg, Path(tmp) / "ck.pt", None, seed, "bench")

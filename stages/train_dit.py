@@ -66,11 +66,12 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     like = next(iter(corpus.values())).train[0]
     shape = DitShape(samples[0].x.shape[1], tc.window.keys, tc.text.dim, tc.bps.points)
     names = {"joint_names": like.joint_names, "keypoint_names": like.keypoint_names}
-    gen = HoiGenerator(tc.model, tc.diffusion, tc.window, shape, Normalizer.fit(samples), contexts, basis, names)
+    norm = Normalizer.fit(samples, tc.data.normalize)
+    gen = HoiGenerator(tc.model, tc.diffusion, tc.window, shape, norm, contexts, basis, names)
     data_fp = [(s.task, float(np.round(s.x.sum(), 6))) for s in samples]
     # What a checkpoint depends on; more steps (or another cadence) resume the same run.
     trained = dataclasses.asdict(tc) | {"eval": None, "sampling": None}
-    kept = ("batch_size", "lr", "weight_decay", "grad_clip", "ema_decay")
+    kept = ("batch_size", "lr", "weight_decay", "grad_clip", "ema_decay", "lr_schedule", "warmup_steps", "min_lr_ratio")
     trained["train"] = {k: v for k, v in trained["train"].items() if k in kept}
     fp = fingerprint(trained, data_fp, cfg.seed)
     result = train(gen, samples, tc.train, out.checkpoint, out.live, cfg.seed, fp)

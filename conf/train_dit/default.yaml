@@ -13,6 +13,7 @@ data:
   hand_contact_m: 0.05   # palm within 5 cm of the object surface
   foot_contact_m: 0.02   # lowest sole point below 2 cm
   holdout_every: 3       # episodes 2, 5, 8, ... of each task are held out
+  normalize: per_task    # feature standardization per task (shared: one set for all tasks)
 keyactions:
   enabled: true          # false: every frame is a key (the dense ablation)
   threshold: 0.2         # weighted error (m-equivalent) every segment must stay under
@@ -52,6 +53,11 @@ train:
   weight_decay: 0.0
   grad_clip: 1.0
   ema_decay: 0.999       # samples use the weights' moving average (0: off)
+  # constant | cosine (warm-up, then a cosine decay to lr * min_lr_ratio); cosine measured worse
+  # at the default budget (two tasks, 3000 steps: box_lift 20.7 vs 19.8 mm, push_button 27.6 vs 24.0)
+  lr_schedule: constant
+  warmup_steps: 200
+  min_lr_ratio: 0.05
   log_every: 50
   checkpoint_every: 500
   resume: true

@@ -23,6 +23,7 @@ class HoiDataConfig:
     hand_contact_m: float = MISSING  # palm-to-object-surface distance of a hand contact
     foot_contact_m: float = MISSING  # lowest-sole-point height of a foot contact
     holdout_every: int = MISSING  # every n-th episode of a task is held out for evaluation
+    normalize: str = MISSING  # per_task | shared: feature statistics (pipeline.hoi.dataset.Normalizer)
 
 
 @dataclass
@@ -57,6 +58,12 @@ class TrainConfig:
     # Exponential moving average of the weights (what samples and the checkpoint's generator
     # use; 0: the trained weights themselves), with the usual warm-up min(d, (1+s)/(10+s)).
     ema_decay: float = MISSING
+    # Learning rate over the run: constant, or a linear warm-up of ``warmup_steps`` then a
+    # cosine decay to ``lr * min_lr_ratio`` at ``steps`` (resuming with more steps continues on
+    # the longer schedule: a warm restart).
+    lr_schedule: str = MISSING
+    warmup_steps: int = MISSING
+    min_lr_ratio: float = MISSING
     log_every: int = MISSING
     checkpoint_every: int = MISSING
     resume: bool = MISSING

@@ -47,30 +47,49 @@ def samples_of(keys: HoiSequence, task: str, win: WindowConfig) -> list[Sample]:
     return out
 
 
+NORMALIZATIONS = ("per_task", "shared")
+
+
 @dataclass
 class Normalizer:
-    """Per-channel standardization (std floored so constant channels stay finite)."""
+    """Per-channel standardization, with statistics per task (std floored so constant channels
+    stay finite). ``per_task``: each task's own, so a task whose motions vary little keeps its
+    precision next to one that varies a lot (one shared set made box_lift's variation a small
+    part of a scale set by push_button's walks); ``shared``: one set for every task."""
 
-    mean: np.ndarray
-    std: np.ndarray
+    mean: dict[str, np.ndarray]
+    std: dict[str, np.ndarray]
 
     @classmethod
-    def fit(cls, samples: list[Sample], floor: float = 1e-2) -> Normalizer:
-        x = np.concatenate([s.x for s in samples], axis=0)
-        return cls(x.mean(axis=0).astype(np.float32), np.maximum(x.std(axis=0), floor).astype(np.float32))
+    def fit(cls, samples: list[Sample], mode: str = "per_task", floor: float = 1e-2) -> Normalizer:
+        if mode not in NORMALIZATIONS:
+            raise ValueError(f"train_dit.data.normalize '{mode}' is not one of {list(NORMALIZATIONS)}")
+        tasks = list(dict.fromkeys(s.task for s in samples))
 
-    def norm(self, x):
-        return (x - self.mean) / self.std
+        def stats(xs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+            x = np.concatenate(xs, axis=0)
+            return x.mean(axis=0).astype(np.float32), np.maximum(x.std(axis=0), floor).astype(np.float32)
 
-    def denorm(self, x):
-        return x * self.std + self.mean
+        if mode == "shared":
+            shared = stats([s.x for s in samples])
+            fitted = dict.fromkeys(tasks, shared)
+        else:
+            fitted = {t: stats([s.x for s in samples if s.task == t]) for t in tasks}
+        return cls({t: m for t, (m, _) in fitted.items()}, {t: sd for t, (_, sd) in fitted.items()})
+
+    def norm(self, x, task: str):
+        return (x - self.mean[task]) / self.std[task]
+
+    def denorm(self, x, task: str):
+        return x * self.std[task] + self.mean[task]
 
     def state(self) -> dict:
-        return {"mean": torch.as_tensor(self.mean), "std": torch.as_tensor(self.std)}
+        return {"mean": {t: torch.as_tensor(v) for t, v in self.mean.items()},
+                "std": {t: torch.as_tensor(v) for t, v in self.std.items()}}  # fmt: skip
 
     @classmethod
     def from_state(cls, state: dict) -> Normalizer:
-        return cls(state["mean"].numpy(), state["std"].numpy())
+        return cls({t: v.numpy() for t, v in state["mean"].items()}, {t: v.numpy() for t, v in state["std"].items()})
 
 
 def make_batch(
@@ -80,7 +99,7 @@ def make_batch(
     rng: np.random.Generator,
 ) -> dict[str, torch.Tensor]:
     """Tensors for :meth:`~pipeline.hoi.diffusion.Diffusion.loss` (a random prompt per sample)."""
-    x = np.stack([normalizer.norm(s.x) for s in samples])
+    x = np.stack([normalizer.norm(s.x, s.task) for s in samples])
     mask = np.stack([s.mask for s in samples])
     text = np.stack([contexts[s.task].text[rng.integers(len(contexts[s.task].prompts))] for s in samples])
     bps = np.stack([contexts[s.task].bps for s in samples])

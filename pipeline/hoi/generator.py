@@ -139,10 +139,10 @@ class HoiGenerator:
                     cond[slot, xy : xy + 2] = _to_frame(query.waypoints[w.start + slot], frame)
             if w.is_last:
                 cond[k - 1, xy : xy + 3] = _to_frame(np.asarray(query.target, dtype=np.float64), frame)
-            c = torch.as_tensor(self.normalizer.norm(cond).astype(np.float32) * mask)[None]
+            c = torch.as_tensor(self.normalizer.norm(cond, query.task).astype(np.float32) * mask)[None]
             m = torch.as_tensor(mask)[None]
             x = self.diffusion.sample(self.model, c, m, text, bps, sampling.sampler, sampling.ddim_steps, gen)
-            x = self.normalizer.denorm(x[0].numpy().astype(np.float64))
+            x = self.normalizer.denorm(x[0].numpy().astype(np.float64), query.task)
             x[: w.prefix] = cond[: w.prefix]  # exact (denorm(norm(v)) rounds in float32)
             part = from_tokens(x, frame, times[w.start], like)
             feats[w.start : w.start + k], times[w.start : w.start + k] = part.features(), part.t

@@ -8,6 +8,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -57,6 +58,21 @@ def _ema_update(ema: torch.nn.Module, model: torch.nn.Module, decay: float, step
         e.lerp_(p, 1.0 - d)
 
 
+LR_SCHEDULES = ("constant", "cosine")
+
+
+def lr_at(step: int, cfg: TrainConfig) -> float:
+    """Learning rate of optimizer step ``step`` (1-based) under ``cfg.lr_schedule``."""
+    if cfg.lr_schedule not in LR_SCHEDULES:
+        raise ValueError(f"train_dit.train.lr_schedule '{cfg.lr_schedule}' is not one of {list(LR_SCHEDULES)}")
+    if cfg.lr_schedule == "constant":
+        return cfg.lr
+    if step <= cfg.warmup_steps:
+        return cfg.lr * step / max(cfg.warmup_steps, 1)
+    u = min(1.0, (step - cfg.warmup_steps) / max(cfg.steps - cfg.warmup_steps, 1))
+    return cfg.lr * (cfg.min_lr_ratio + (1.0 - cfg.min_lr_ratio) * 0.5 * (1.0 + math.cos(math.pi * u)))
+
+
 def load_checkpoint(path: Path) -> dict:
     return torch.load(path, map_location="cpu", weights_only=False)
 
@@ -71,6 +87,7 @@ def train(
     fp: str,
 ) -> TrainResult:
     """Train ``gen.model`` on ``samples``; resumes from ``checkpoint`` when allowed."""
+    lr_at(1, cfg)  # an unknown schedule fails before any work
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     opt = torch.optim.AdamW(gen.model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
@@ -94,6 +111,8 @@ def train(
         idx = rng.integers(len(samples), size=cfg.batch_size)
         batch = make_batch([samples[i] for i in idx], gen.contexts, gen.normalizer, rng)
         loss = gen.diffusion.loss(gen.model, batch)
+        for group in opt.param_groups:
+            group["lr"] = lr_at(step, cfg)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         if cfg.grad_clip > 0:

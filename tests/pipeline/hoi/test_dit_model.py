@@ -1,3 +1,4 @@
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -10,15 +11,28 @@ from pipeline.hoi.dataset import make_batch
 from pipeline.hoi.dit.configuration_dit import SamplingConfig
 from pipeline.hoi.generator import HoiGenerator, query_from_keys
 from pipeline.hoi.masks import condition_mask
-from pipeline.hoi.training import load_checkpoint, train
+from pipeline.hoi.training import load_checkpoint, lr_at, train
 from pipeline.hoi.windows import Window
 
 torch.set_num_threads(1)
 
 
-def _cfg(steps: int, ema_decay: float = 0.0) -> TrainConfig:
+def _cfg(steps: int, ema_decay: float = 0.0, schedule: str = "constant") -> TrainConfig:
     return TrainConfig(steps=steps, batch_size=8, lr=2e-3, weight_decay=0.0, grad_clip=1.0, ema_decay=ema_decay,
+                       lr_schedule=schedule, warmup_steps=10, min_lr_ratio=0.1,
                        log_every=10, checkpoint_every=20, resume=True)  # fmt: skip
+
+
+def test_cosine_schedule_warms_up_then_decays_to_the_floor():
+    cfg = _cfg(110, schedule="cosine")
+    lrs = [lr_at(s, cfg) for s in range(1, 111)]
+    assert lrs[0] == pytest.approx(2e-4) and lrs[9] == pytest.approx(2e-3)  # linear warm-up over 10
+    assert all(a >= b for a, b in itertools.pairwise(lrs[9:]))  # then non-increasing
+    assert lrs[-1] == pytest.approx(2e-4)  # min_lr_ratio at the last step
+    assert lr_at(60, cfg) == pytest.approx(2e-3 * (0.1 + 0.9 * 0.5))  # half-way down the cosine
+    assert all(lr_at(s, _cfg(110)) == 2e-3 for s in (1, 50, 110))
+    with pytest.raises(ValueError, match=r"train_dit\.train\.lr_schedule 'step'"):
+        lr_at(1, _cfg(10, schedule="step"))
 
 
 def test_loss_falls_on_tiny_overfit_set(tmp_path: Path):

@@ -105,10 +105,13 @@ class CollisionChecker:
     # ---- allowed contacts and shrinking --------------------------------------------------
     def reset_contacts(self) -> None:
         """Back to the configured state: only the floor contacts of ``floor_contact_bodies``."""
+        self.allowed = self._configured_allowed()
+        self.shrinkage = np.zeros(self.allowed.shape)
+
+    def _configured_allowed(self) -> np.ndarray:
         rs, m = self.spheres.robot, self.model
         n_targets = len(self.world_bodies) + len(self.spheres.planes)
-        self.allowed = np.zeros((len(rs), n_targets), dtype=bool)
-        self.shrinkage = np.zeros((len(rs), n_targets))
+        allowed = np.zeros((len(rs), n_targets), dtype=bool)
         for t, b in enumerate(self.world_bodies):  # what MuJoCo itself never tests
             ws_geoms = np.unique(self.spheres.world.geom[self.spheres.world.body == b])
             for s_body in np.unique(rs.body):
@@ -116,10 +119,27 @@ class CollisionChecker:
                 r_geoms = np.unique(rs.geom[rows])
                 gi, gj = np.meshgrid(r_geoms, ws_geoms, indexing="ij")
                 if body_pair_filtered(m, s_body, b) or not geoms_compatible(m, gi.ravel(), gj.ravel()).any():
-                    self.allowed[rows, t] = True
+                    allowed[rows, t] = True
         floor = [re.compile(p) for p in self.cfg.floor_contact_bodies]
         feet = np.array([any(p.fullmatch(m.body(b).name) for p in floor) for b in rs.body], dtype=bool)
-        self.allowed[np.ix_(feet, np.arange(len(self.world_bodies), n_targets))] = True
+        allowed[np.ix_(feet, np.arange(len(self.world_bodies), n_targets))] = True
+        return allowed
+
+    def contact_rules(self, checked: Iterable[int], pairs: Iterable[tuple[Iterable[int], Iterable[int]]] = ()):
+        """An ``allowed`` matrix for ``check`` from body-level rules on top of the configured
+        one (not the current ``allowed``, which ``allow_contact`` may have widened): only the
+        world bodies ``checked`` are tested (the other bodies and the planes are allowed), and
+        each of ``pairs`` (robot body ids, world body ids) may touch. The facade's contact rule
+        is of this form: a robot body against a task entity, unless it is one meant to touch."""
+        allowed = self._configured_allowed()
+        rs, nw = self.spheres.robot, len(self.world_bodies)
+        world = np.array(self.world_bodies, dtype=np.intp)
+        allowed[:, :nw] |= ~np.isin(world, list(checked))
+        allowed[:, nw:] = True
+        for robot, others in pairs:
+            rows = np.isin(rs.body, list(robot))
+            allowed[np.ix_(rows, np.flatnonzero(np.isin(world, list(others))))] = True
+        return allowed
 
     def allow_contact(self, robot_body: str, other: str) -> None:
         """Never report contacts between ``robot_body`` and ``other`` (an entity, body or plane)."""
@@ -155,10 +175,12 @@ class CollisionChecker:
         return np.array(out)
 
     # ---- checks ----------------------------------------------------------------------------
-    def check(self, qpos: np.ndarray) -> CollisionResult:
-        """Check full ``qpos`` vectors, (B, nq) or (nq,)."""
+    def check(self, qpos: np.ndarray, allowed: np.ndarray | None = None) -> CollisionResult:
+        """Check full ``qpos`` vectors, (B, nq) or (nq,); ``allowed`` (e.g. from
+        ``contact_rules``) replaces the checker's own allowed contacts for this check."""
         qpos = np.atleast_2d(np.asarray(qpos, float))
-        parts = [self._check_block(qpos[s : s + CHUNK]) for s in range(0, len(qpos), CHUNK)]
+        allowed = self.allowed if allowed is None else allowed
+        parts = [self._check_block(qpos[s : s + CHUNK], allowed) for s in range(0, len(qpos), CHUNK)]
         dist, body, other = (np.concatenate(x) for x in zip(*parts, strict=True))
         return CollisionResult(dist < 0.0, dist, body, other, self._names, self.model.ngeom)
 
@@ -180,12 +202,12 @@ class CollisionChecker:
             out[:, sl] = pos[:, k, None, :] + local[sl] @ rot[:, k].transpose(0, 2, 1)
         return out
 
-    def _check_block(self, qpos: np.ndarray):
+    def _check_block(self, qpos: np.ndarray, allowed: np.ndarray):
         c = self.sphere_centres(qpos)
         centre = self.clusters.centres(c)
         rs = self.spheres.robot
         radius = np.maximum(rs.radii[:, None] - self.shrinkage, 0.0).astype(np.float32)  # (S, targets)
-        best, sphere, other = self.world.distances(c, centre, radius, self.allowed, self.world_pose, self.plane_pose)
+        best, sphere, other = self.world.distances(c, centre, radius, allowed, self.world_pose, self.plane_pose)
         self_d, self_s, self_o = self.self_pairs.distances(c, centre)
         better = self_d < best
         best[better], sphere[better] = self_d[better], self_s[better]

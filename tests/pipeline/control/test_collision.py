@@ -207,6 +207,23 @@ def test_shrinking_the_palm_lets_it_rest_on_the_box(world):
         checker.reset_contacts()
 
 
+def test_contact_rules_replace_the_allowed_contacts_for_one_check(world):
+    scene, env, checker = world
+    m = scene.model
+    # The right forearm through the box's near half: hand and elbow in the box.
+    q = _pose(scene, env, [1.5, 0.139, scene.robot.stand_base_z], REACH_DOWN)
+    assert checker.check(q).collides[0]
+    box = set(scene.entities["box"].subtree_body_ids)
+    arm = {m.body(n).id for n in RIGHT_ARM}
+    own = checker.allowed.copy()
+    hands = {m.body("right_wrist_yaw_link").id, m.body("right_wrist_pitch_link").id}
+    hands_only = checker.check(q, checker.contact_rules(box, [(hands, box)]))
+    assert hands_only.collides[0] and hands_only.pair(0)[0] == "right_elbow_link", hands_only.reason(0)
+    assert not checker.check(q, checker.contact_rules(box, [(arm, box)])).collides[0]
+    assert not checker.check(q, checker.contact_rules(set())).collides[0]  # nothing tested
+    assert np.array_equal(own, checker.allowed)  # the checker's own state is untouched
+
+
 def test_path_into_the_table_is_rejected_at_the_right_waypoint(world):
     scene, env, checker = world
     z = scene.robot.stand_base_z

@@ -640,6 +640,7 @@ control:
     follow:
       iterations: 8
       max_ik_error: 0.05
+      collision_depth: 0.01
     contact_bodies:
     - left_wrist_yaw_link
     - right_wrist_yaw_link

@@ -68,7 +68,7 @@ class TrialRunner:
         self.env, self.cfg, self.gen, self.dag = env, cfg, gen, dag
         self.state_hz = state_hz
         self.checker = checker
-        self.controller = WholeBodyController(env, cfg)
+        self.controller = WholeBodyController(env, cfg, checker)
         self.source = SourceReplay(env, source_grasp, source_qpos, state_hz, self.controller.cfg.walk_to.max_speed)
         self.route = RoutePlanner(env, checker, self.controller)
         self.plans = {name: self.source.after_walk(plan) for name, plan in plans.items()}

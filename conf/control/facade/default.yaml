@@ -19,6 +19,11 @@ reach:
 follow:
   iterations: 8
   max_ik_error: 0.05
+  # With the generator's collision checker, an IK solution counts as colliding when the sphere
+  # model (inflated by collision.margin, 1 cm) puts a link deeper than this into the world: a
+  # shallower overlap is clearance in the real geometry (escalating on a 5-7 mm graze of the
+  # board above box_table_to_shelf's place took a squatting set).
+  collision_depth: 0.01
 contact_bodies: [left_wrist_yaw_link, right_wrist_yaw_link, left_wrist_pitch_link, right_wrist_pitch_link,
                  left_wrist_roll_link, right_wrist_roll_link]
 carry_contact_bodies: [left_elbow_link, right_elbow_link, left_shoulder_yaw_link, right_shoulder_yaw_link,

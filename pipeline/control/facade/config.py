@@ -34,6 +34,9 @@ class ReachConfig:
 class FollowConfig:
     iterations: int = MISSING  # IK iterations per step after the first
     max_ik_error: float = MISSING  # m: a step whose IK misses by more ends the motion
+    # m: with a collision checker, a solution whose links the sphere model puts deeper than
+    # this into the world counts as colliding (the model is inflated by collision.margin)
+    collision_depth: float = MISSING
 
 
 @dataclass

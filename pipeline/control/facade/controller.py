@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from pipeline.control.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
-from pipeline.control.ik.solver import PalmTarget, WholeBodyIK
+from pipeline.control.ik.solver import IKResult, PalmTarget, WholeBodyIK
 from pipeline.control.locomotion import LocomotionController
 from pipeline.sim.env import SimEnv
 from pipeline.sim.spatial import quat_yaw, rotate_z
@@ -42,9 +42,11 @@ class WholeBodyController:
     Args:
         env: the environment (already reset).
         cfg: the root config (``control``, ``robot`` and ``sim`` are read).
+        checker: optional world-only ``CollisionChecker`` of the scene: ``follow`` then prefers
+            IK solutions its sphere model finds free of the contacts this facade reports.
     """
 
-    def __init__(self, env: SimEnv, cfg):
+    def __init__(self, env: SimEnv, cfg, checker=None):
         self.env, self.scene = env, env.scene
         self.cfg = cfg.control.facade
         sim = cfg.sim
@@ -71,6 +73,15 @@ class WholeBodyController:
         self._object_mask = _mask(nb, self._object_bodies)
         self._contact_ok_mask = _mask(nb, self._contact_ok)
         self._carry_ok_mask = _mask(nb, self._carry_ok)
+        self.checker = checker
+        self._floating = {s.name: s.floating_base for s in cfg.control.ik.joint_sets}
+        if checker is not None:
+            # The sphere model under this facade's contact rule (``_unexpected_contact``): a
+            # robot body against a task entity, unless it is meant to touch (the hands), or
+            # it carries what it touches. Hands on a box are then contacts, not collisions.
+            hands = (self._contact_ok, self._entity_bodies)
+            self._free_hands = checker.contact_rules(self._entity_bodies, [hands])
+            self._carrying = checker.contact_rules(self._entity_bodies, [hands, (self._carry_ok, self._object_bodies)])
         self.on_tick: list[Callable[[SimEnv], None]] = []
         # The last commanded palm targets (world): a squeeze stays a squeeze when a
         # following motion is given relative to them.
@@ -267,7 +278,8 @@ class WholeBodyController:
         solution with the same joint set and a few iterations (the targets move little per
         step). Each solution's upper-body targets (plus optional ``noise()``, the generator's
         motion noise) and pelvis height are held for one step while the grasp signals follow
-        ``grasp(k)``.
+        ``grasp(k)``. With a collision checker, solutions are also judged by the sphere model
+        (``_fresh_solve``): a tracked solution that drives a link into the world escalates.
         """
         r, rf = self.scene.robot, self.cfg.follow
         plan, joint_set = self.env.data.qpos.copy(), None
@@ -275,12 +287,12 @@ class WholeBodyController:
         # tracking: each solution's pelvis height within what the controller's slew rate covers
         # in a step (step 0 and an escalation are fresh solves, unbounded)
         step_z = self.loco.cfg.stand.pelvis_height_rate * dt
-        tol, retry_at = self.ik.cfg.position_tolerance, 0.0
+        tol, retry_at, blocked = self.ik.cfg.position_tolerance, 0.0, None
         for k in range(steps):
-            sets = None if joint_set is None else [joint_set]
-            sol = self.ik.solve(plan, targets(k), joint_sets=sets, pelvis_step=None if k == 0 else step_z,
-                                iterations=None if joint_set is None else rf.iterations)  # fmt: skip
+            aims, g = targets(k), np.clip(grasp(k), 0.0, 1.0)
+            carrying = bool(np.any(g > 0))
             if joint_set is None:
+                sol, hit = self._fresh_solve(plan, aims, carrying, carrying)
                 # A start the IK only misses (no collision) by less than max_ik_error is tracked
                 # as a later step would be: a replay's targets are the source's commanded poses,
                 # which another grip or a stance a few cm off can put just out of reach.
@@ -288,17 +300,29 @@ class WholeBodyController:
                 if not (sol.success or near):
                     return MotionResult(UNREACHABLE, sol.reason, details={"step": k, "tried": sol.tried})
                 joint_set = sol.joint_set
-            worst = max(sol.position_errors.values(), default=0.0)
-            # The set that sufficed so far misses the targets: escalate (a fresh solve with every
-            # set, as step 0's) and keep whichever misses less. Waiting for max_ik_error left a
-            # press 1 cm short with the arm alone, where the waist reaches it. A failed
-            # escalation is retried only once the miss has grown by another tolerance.
-            if worst > tol and worst > retry_at:
-                fresh = self.ik.solve(plan, targets(k))
-                fresh_worst = max(fresh.position_errors.values(), default=math.inf)
-                if fresh_worst < worst:
-                    sol, worst, joint_set = fresh, fresh_worst, fresh.joint_set
-                retry_at = 0.0 if worst <= tol else worst + tol
+                worst = max(sol.position_errors.values(), default=0.0)
+                # a fresh solve already: an escalation now would find the same
+                retry_at, blocked = (0.0 if worst <= tol else worst + tol), (joint_set if hit else None)
+            else:
+                sol = self.ik.solve(plan, aims, joint_sets=[joint_set], pelvis_step=step_z, iterations=rf.iterations)
+                hit = self._collides(sol.qpos, carrying)
+                blocked = blocked if hit else None
+                worst = max(sol.position_errors.values(), default=0.0)
+                # The set that sufficed so far misses the targets (or misses by more than
+                # max_ik_error), or its solution now drives a link into the world (an elbow
+                # tracked up into the board above a shelf place): escalate, a fresh solve as
+                # step 0's, and keep the better by ``_rank``. Waiting for max_ik_error left a
+                # press 1 cm short with the arm alone, where the waist reaches it. A failed
+                # escalation is retried once the miss has grown by another tolerance, or for a
+                # collision once the tracking has been collision-free or the set has changed.
+                if (worst > tol and worst > retry_at) or worst > rf.max_ik_error or (hit and blocked != joint_set):
+                    keep = carrying and not self._floating[joint_set]
+                    fresh, fresh_hit = self._fresh_solve(plan, aims, carrying, keep)
+                    if self._rank(fresh, fresh_hit, keep) < self._rank(sol, hit, keep):
+                        sol, hit, joint_set = fresh, fresh_hit, fresh.joint_set
+                        worst = max(sol.position_errors.values(), default=math.inf)
+                    retry_at = 0.0 if worst <= tol else worst + tol
+                    blocked = joint_set if hit else None
             if worst > rf.max_ik_error:
                 return MotionResult(UNREACHABLE, f"step {k}: IK error {worst:.3f} m with every joint set",
                                     details={"step": k, "joint_set": joint_set})  # fmt: skip
@@ -306,12 +330,76 @@ class WholeBodyController:
             upper = plan[r.qpos_adr][self._upper_idx]
             self.action.upper_body = upper + (noise() if noise is not None else 0.0)
             self.action.command[3] = float(plan[r.base_qpos_adr + 2])
-            self.action.grasp[:] = np.clip(grasp(k), 0.0, 1.0)
+            self.action.grasp[:] = g
             result = self._run(dt)
             if not result.ok:
                 result.details = {"step": k, "joint_set": joint_set}
                 return result
         return MotionResult(DONE, duration_s=steps * dt, details={"joint_set": joint_set})
+
+    def _fresh_solve(
+        self,
+        qpos: np.ndarray,
+        aims: list[PalmTarget],
+        carrying: bool,
+        keep_legs: bool = False,
+    ) -> tuple[IKResult, bool]:
+        """The IK's escalation from ``qpos``, and whether its solution collides with the world
+        (``_collides``).
+
+        Without a checker, the IK's own: the first set that reaches. With one, the first set
+        that reaches collision-free (and, with ``keep_legs``, keeps the legs still); failing
+        that the best by ``_rank``.
+        """
+        if self.checker is None:
+            return self.ik.solve(qpos, aims), False
+        best, tried = None, []
+        for joint_set in self.ik.cfg.joint_sets:
+            tried.append(joint_set.name)
+            sol = self.ik.solve(qpos, aims, joint_sets=[joint_set.name])
+            hit = self._collides(sol.qpos, carrying)
+            if sol.success and not hit and not (keep_legs and joint_set.floating_base):
+                sol.tried = list(tried)
+                return sol, False
+            if best is None or self._rank(sol, hit, keep_legs) < self._rank(*best, keep_legs):
+                best = (sol, hit)
+        # A reach the sphere model finds colliding stays a success (to be ranked after any
+        # collision-free solution): the facade reports the contacts physics makes.
+        sol, hit = best
+        sol.tried = tried
+        if sol.missed:
+            worst = max(sol.position_errors.values())
+            sol.reason = (f"unreachable: palm error {worst:.3f} m > {self.ik.cfg.position_tolerance} m "
+                          f"with every joint set ({', '.join(tried)})")  # fmt: skip
+        return sol, hit
+
+    def _rank(self, sol: IKResult, hit: bool, keep_legs: bool) -> tuple[bool, bool, bool, float]:
+        """Order of IK solutions to track (smallest first):
+
+        1. postures ``follow`` can track: reached, or missed only by distance and by at most
+           ``follow.max_ik_error``;
+        2. collision-free before colliding: an arm that reaches a little short beats a waist
+           that reaches by putting the elbow into the board above the shelf;
+        3. with ``keep_legs`` (carrying, and the set in use keeps the legs still), the legs
+           kept still: a set that moves them is tracked with the pelvis height free, and while
+           the palms pressed a box onto a shelf the plans squatted at the controller's full
+           slew rate (18 cm in 1.3 s) until the press's reaction sat the robot back onto the
+           table behind it;
+        4. the smaller palm error.
+        """
+        worst = max(sol.position_errors.values(), default=math.inf)
+        usable = sol.success or (sol.missed and worst <= self.cfg.follow.max_ik_error)
+        return (not usable, hit, keep_legs and self._floating[sol.joint_set], worst)
+
+    def _collides(self, qpos: np.ndarray, carrying: bool) -> bool:
+        """Whether the sphere model puts the robot in ``qpos`` deeper than
+        ``follow.collision_depth`` into the world in its current state, under this facade's
+        contact rule (False without a checker)."""
+        if self.checker is None:
+            return False
+        self.checker.set_world(self.env.data)
+        result = self.checker.check(qpos, self._carrying if carrying else self._free_hands)
+        return bool(result.collides[0]) and -float(result.min_distance[0]) > self.cfg.follow.collision_depth
 
     def _move_to(self, qpos: np.ndarray, settle_s: float) -> MotionResult:
         """Interpolate the upper-body targets and pelvis height to those of ``qpos``."""

@@ -1,12 +1,16 @@
-"""The controller facade in physics: stand, reach, unreachable targets, falls."""
+"""The controller facade in physics: stand, reach, unreachable targets, falls; the sphere-model
+judgement of follow's IK solutions."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
 
+from pipeline.control.collision import checker_for_scene
 from pipeline.control.facade.controller import DONE, FELL, UNREACHABLE, WholeBodyController
-from pipeline.control.ik.solver import PalmTarget
+from pipeline.control.ik.solver import IKResult, PalmTarget
 from pipeline.sim.env import SimEnv
 
 
@@ -66,3 +70,56 @@ def test_squat_reaches_the_lowest_height_and_rises(controller):
     result = controller.stand(3.0)
     assert result.status == DONE, result
     assert abs(controller.env.data.qpos[z] - 0.75) < 0.01
+
+
+@pytest.fixture
+def checked(scenes):
+    """A controller with the generator's world-only collision checker (box_lift)."""
+    cfg, scene = scenes("box_lift")
+    env = SimEnv(scene)
+    env.reset(None)
+    world_only = dataclasses.replace(cfg.control.collision, self_collision=False)
+    return WholeBodyController(env, cfg, checker_for_scene(scene, world_only, env.data))
+
+
+def _posture(c, base_xy, joints):
+    r = c.scene.robot
+    q = c.env.data.qpos.copy()
+    q[r.base_qpos_adr : r.base_qpos_adr + 3] = [*base_xy, r.stand_base_z]
+    q[r.base_qpos_adr + 3 : r.base_qpos_adr + 7] = [1.0, 0.0, 0.0, 0.0]
+    for name, value in joints.items():
+        q[r.qpos_adr[r.joint_names.index(name)]] = value
+    return q
+
+
+def test_solutions_are_judged_by_the_facade_contact_rule(checked):
+    c = checked
+    down = {"right_shoulder_pitch_joint": -0.3, "right_elbow_joint": 1.0}
+    # The hand through the table top: a hand may touch, as in physics.
+    assert not c._collides(_posture(c, (1.51, -0.38), down), carrying=False)
+    # Hand and elbow in the box: the elbow may touch only what the hands carry.
+    q = _posture(c, (1.5, 0.139), down)
+    assert c._collides(q, carrying=False)
+    assert not c._collides(q, carrying=True)
+    # The torso never, carrying or not.
+    assert c._collides(_posture(c, (1.55, 0.139), down), carrying=True)
+
+
+def test_rank_prefers_collision_free_then_still_legs(controller):
+    c = controller
+    q = c.env.data.qpos
+
+    def sol(joint_set, error, success):
+        return IKResult(success, q, joint_set, {"right_palm": error}, missed=not success)
+
+    rank = c._rank
+    short_arm, waist = sol("arm", 0.02, False), sol("arm_torso", 0.001, True)
+    # An arm 2 cm short beats a waist that reaches through the shelf ...
+    assert rank(short_arm, False, False) < rank(waist, True, False)
+    # ... and, carrying with the legs still, a squat that reaches; otherwise the reach wins.
+    squat = sol("arm_legs", 0.001, True)
+    assert rank(short_arm, False, True) < rank(squat, False, True)
+    assert rank(squat, False, False) < rank(short_arm, False, False)
+    # A miss beyond follow.max_ik_error is no posture to track, collision-free or not.
+    far = sol("arm", c.cfg.follow.max_ik_error + 0.01, False)
+    assert rank(waist, True, True) < rank(far, False, True)

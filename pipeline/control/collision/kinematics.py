@@ -3,7 +3,9 @@
 One ``mj_kinematics`` call costs about as much as a whole batched sphere check per
 configuration, so the robot's body poses are computed here for a whole batch at once, with
 MuJoCo's conventions (hinge angles relative to ``qpos0``, joint anchors, free joints setting
-the body pose directly). Tests compare it with ``mj_kinematics``.
+the body pose directly). Tests compare it with ``mj_kinematics``. A batch of a few (the facade
+checks one IK solution per tracking step) goes to ``mj_kinematics`` instead: the per-body
+numpy loop costs about 1 ms whatever the batch size.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import mujoco
 import numpy as np
 
 J = mujoco.mjtJoint
+SMALL = 8  # batches up to this size use mj_kinematics (about 20 us a configuration)
 
 
 def quat_to_mat(q: np.ndarray) -> np.ndarray:
@@ -35,6 +38,7 @@ class BatchKinematics:
     def __init__(self, model: mujoco.MjModel, bodies):
         self.bodies = [int(b) for b in sorted(bodies)]  # MuJoCo numbers parents before children
         self.slot = {b: i for i, b in enumerate(self.bodies)}
+        self.model, self._data = model, mujoco.MjData(model)
         ref = mujoco.MjData(model)
         mujoco.mj_kinematics(model, ref)
         self._steps = []
@@ -55,6 +59,8 @@ class BatchKinematics:
     def forward(self, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, nq) -> positions (B, nbodies, 3) and rotations (B, nbodies, 3, 3), in ``bodies`` order."""
         batch = len(qpos)
+        if batch <= SMALL:
+            return self._mujoco(qpos)
         pos = np.empty((batch, len(self.bodies), 3))
         rot = np.empty((batch, len(self.bodies), 3, 3))
         eye = np.eye(3)
@@ -81,4 +87,14 @@ class BatchKinematics:
                     r = r @ quat_to_mat(qpos[:, adr : adr + 4])
                     p = hinge - r @ anchor
             pos[:, i], rot[:, i] = p, r
+        return pos, rot
+
+    def _mujoco(self, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        d, ids = self._data, self.bodies
+        pos = np.empty((len(qpos), len(ids), 3))
+        rot = np.empty((len(qpos), len(ids), 3, 3))
+        for i, q in enumerate(qpos):
+            d.qpos[:] = q
+            mujoco.mj_kinematics(self.model, d)
+            pos[i], rot[i] = d.xpos[ids], d.xmat[ids].reshape(-1, 3, 3)
         return pos, rot

@@ -101,14 +101,20 @@ def test_second_build_hits_the_cache(cfg, tmp_path):
 
 
 def test_batched_kinematics_matches_mujoco(world):
+    from pipeline.control.collision.kinematics import SMALL
+
     scene, env, checker = world
     m = scene.model
     rng = np.random.default_rng(3)
-    q = np.tile(env.data.qpos, (4, 1))
-    q[:, scene.robot.qpos_adr] = rng.uniform(-1.0, 1.0, size=(4, 29))
-    q[:, 3:7] = rng.normal(size=(4, 4))
+    n = SMALL + 4  # the numpy path (a small batch goes to mj_kinematics itself)
+    q = np.tile(env.data.qpos, (n, 1))
+    q[:, scene.robot.qpos_adr] = rng.uniform(-1.0, 1.0, size=(n, 29))
+    q[:, 3:7] = rng.normal(size=(n, 4))
     q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
     pos, rot = checker.fk.forward(q)
+    small_pos, small_rot = checker.fk.forward(q[:2])
+    np.testing.assert_allclose(small_pos, pos[:2], atol=1e-9)
+    np.testing.assert_allclose(small_rot, rot[:2], atol=1e-9)
     data = mujoco.MjData(m)
     for i in range(len(q)):
         data.qpos[:] = q[i]

@@ -16,6 +16,10 @@ class StateMap:
         self.names = list(r.joint_names)
         self.qpos_adr = r.qpos_adr
         self.placo = placo_robot
+        # the joints' indices in placo's q (one coordinate each: the robot's joints are hinges),
+        # so a conversion is two array copies instead of a set_joint/get_joint call per joint
+        self.q_idx = np.array([placo_robot.get_joint_offset(n) for n in self.names], dtype=int)
+        self.qpos_idx = np.asarray(self.qpos_adr, dtype=int)
 
     def to_placo(self, qpos: np.ndarray) -> None:
         """Write a full MuJoCo qpos into the placo robot's state and update kinematics."""
@@ -24,9 +28,8 @@ class StateMap:
         q[0:3] = qpos[a : a + 3] - [0.0, 0.0, PLACO_BASE_OFFSET]
         w, x, y, z = qpos[a + 3 : a + 7]
         q[3:7] = [x, y, z, w]
+        q[self.q_idx] = qpos[self.qpos_idx]
         p.state.q = q
-        for name, adr in zip(self.names, self.qpos_adr, strict=True):
-            p.set_joint(name, float(qpos[adr]))
         p.update_kinematics()
 
     def from_placo(self, qpos: np.ndarray) -> np.ndarray:
@@ -36,6 +39,5 @@ class StateMap:
         out[a : a + 3] = q[0:3] + [0.0, 0.0, PLACO_BASE_OFFSET]
         x, y, z, w = q[3:7]
         out[a + 3 : a + 7] = np.array([w, x, y, z]) / np.linalg.norm([w, x, y, z])
-        for name, adr in zip(self.names, self.qpos_adr, strict=True):
-            out[adr] = self.placo.get_joint(name)
+        out[self.qpos_idx] = q[self.q_idx]
         return out

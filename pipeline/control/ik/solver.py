@@ -31,6 +31,9 @@ from pipeline.paths import resolve
 
 FEET = ("left_foot", "right_foot")
 
+# (free joints, balance joints that follow them, displacement groups (pattern, weight, names))
+Layout = tuple[set[str], set[str], list[tuple[str, float, list[str]]]]
+
 
 @dataclass
 class PalmTarget:
@@ -74,6 +77,11 @@ class WholeBodyIK:
         self._model = scene.model
         self._data = mujoco.MjData(scene.model)
         self._robot_bodies = {int(b) for b in scene.robot.body_ids}
+        self._robot_mask = np.zeros(scene.model.nbody, bool)
+        self._robot_mask[list(self._robot_bodies)] = True
+        # (joint set, sides with a target) -> _layout's answer: matching the regular expressions
+        # against every joint name at each solve cost a tenth of a tracking solve
+        self._layouts: dict[tuple[str, frozenset[str]], Layout] = {}
         self._balance_joints = {n for n in self.names if re.fullmatch(cfg.balance_joints, n)}
         self._load_collision_pairs()
 
@@ -104,22 +112,39 @@ class WholeBodyIK:
         d.qpos[:] = qpos
         mujoco.mj_kinematics(m, d)
         mujoco.mj_collision(m, d)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
-            if b1 in self._robot_bodies and b2 in self._robot_bodies and c.dist < -self.cfg.self_collision.depth:
-                return f"self-collision: {m.body(b1).name} in {m.body(b2).name} by {-c.dist:.3f} m"
-        return None
+        # Vectorised over the contacts: this runs after every solve (tracking: each step), and
+        # a Python loop over MjContact structs cost ten times the collision pass itself.
+        b = m.geom_bodyid[d.contact.geom[: d.ncon]]
+        dist = d.contact.dist[: d.ncon]
+        deep = self._robot_mask[b[:, 0]] & self._robot_mask[b[:, 1]] & (dist < -self.cfg.self_collision.depth)
+        if not deep.any():
+            return None
+        i = int(np.flatnonzero(deep)[0])
+        return f"self-collision: {m.body(int(b[i, 0])).name} in {m.body(int(b[i, 1])).name} by {-dist[i]:.3f} m"
 
-    def _free(self, joint_set: JointSet, targets: list[PalmTarget]) -> set[str]:
-        """The set's joints, less those of an arm whose palm has no target (it holds)."""
-        sides = {t.site.split("_")[0] for t in targets}
-        idle = [p for side, p in self.cfg.arm_joints.items() if side not in sides]
-        return {
-            n
-            for n in self.names
-            if any(re.fullmatch(p, n) for p in joint_set.joints) and not any(re.fullmatch(p, n) for p in idle)
-        }
+    def _layout(self, joint_set: JointSet, targets: list[PalmTarget]) -> Layout:
+        """The set's free joints (less those of an arm whose palm has no target: it holds),
+        the balance joints that follow them (none with the floating base, where they are free)
+        and the displacement groups among the free joints (pattern, weight, names: each joint
+        in the first group it matches); cached per joint set and targeted sides."""
+        sides = frozenset(t.site.split("_")[0] for t in targets)
+        key = (joint_set.name, sides)
+        if key not in self._layouts:
+            idle = [p for side, p in self.cfg.arm_joints.items() if side not in sides]
+            free = {
+                n
+                for n in self.names
+                if any(re.fullmatch(p, n) for p in joint_set.joints) and not any(re.fullmatch(p, n) for p in idle)
+            }
+            followers = set() if joint_set.floating_base else self._balance_joints - free
+            groups, assigned = [], set()
+            for group in self.cfg.displacement:
+                names = [n for n in free if n not in assigned and re.fullmatch(group.joints, n)]
+                assigned |= set(names)
+                if names:
+                    groups.append((group.joints, group.weight, names))
+            self._layouts[key] = (free, followers, groups)
+        return self._layouts[key]
 
     def _support_polygon(self) -> list[np.ndarray]:
         hx, hy = self.half_sole
@@ -144,14 +169,13 @@ class WholeBodyIK:
         solver = placo.KinematicsSolver(robot)
         solver.enable_joint_limits(True)
         solver.enable_velocity_limits(False)
-        free = self._free(joint_set, targets)
+        free, followers, groups = self._layout(joint_set, targets)
         # The standing controller executing the result balances whatever the upper body does:
         # with the legs "fixed" it still shifts the pelvis horizontally (at the commanded height
         # and orientation) to keep the CoM over the feet, so an arm or arm + torso solution that
         # leans the waist or holds a load out ends with the palms elsewhere (4-5 cm short in a
         # shelf place) unless the legs follow here as they will there. Their motion is that
         # controller's, not the set's: no posture cost, and the pelvis height stays where it is.
-        followers = set() if joint_set.floating_base else self._balance_joints - free
         solver.mask_fbase(False)
         for name in self.names:
             if name not in free and name not in followers:
@@ -196,14 +220,10 @@ class WholeBodyIK:
             moving.append((task, robot.get_T_world_frame(t.site)[:3, 3].copy(), np.asarray(t.pos, float)))
             if t.rot is not None:
                 solver.add_orientation_task(t.site, t.rot).configure(f"{t.site}_rot", "soft", cfg.orientation_weight)
-        assigned: set[str] = set()
-        for group in cfg.displacement:
-            names = [n for n in free if n not in assigned and re.fullmatch(group.joints, n)]
-            assigned |= set(names)
-            if names:
-                posture = solver.add_joints_task()
-                posture.set_joints({n: robot.get_joint(n) for n in names})
-                posture.configure(f"posture_{group.joints}", "soft", group.weight)
+        for pattern, weight, names in groups:
+            posture = solver.add_joints_task()
+            posture.set_joints({n: robot.get_joint(n) for n in names})
+            posture.configure(f"posture_{pattern}", "soft", weight)
         solver.add_regularization_task(cfg.regularization)
         # The targets travel from the palms' start to the goal over the first half of the
         # iterations: one big jump lands large motions in local minima.
@@ -293,17 +313,19 @@ class WholeBodyIK:
                     qpos, targets, joint_set, iterations, pelvis_step=pelvis_step
                 )
                 reason = ""
-                if ok and self.self_collision(sol):
+                collision = self.self_collision(sol) if ok else None
+                if collision:
                     # Solved again with placo's self-collision avoidance on the arm pairs
                     # (2-3 ms per iteration, so only when the plain solution collides).
                     ok, sol, pos_err, rot_err = self._bounded_attempt(
                         qpos, targets, joint_set, iterations, True, pelvis_step
                     )
+                    collision = self.self_collision(sol) if ok else None
             except RuntimeError as exc:  # placo raises on an infeasible QP
                 ok, sol, pos_err, rot_err = False, qpos.copy(), {}, {}
                 reason = f"{joint_set.name}: {str(exc).splitlines()[0]}"
             if ok:
-                reason = self.self_collision(sol) or (reject(sol) if reject is not None else None) or ""
+                reason = collision or (reject(sol) if reject is not None else None) or ""
                 ok = not reason
             result = IKResult(ok, sol, joint_set.name, pos_err, rot_err, reason, list(tried))
             if ok:

@@ -567,6 +567,7 @@ control:
     path_step: 0.05
   ik:
     iterations: 60
+    tracking_converged_step: 0.0001
     position_tolerance: 0.01
     orientation_tolerance_deg: 8.0
     orientation_weight: 0.3

@@ -40,6 +40,9 @@ class IKConfig:
     """Whole-body IK (placo KinematicsSolver) settings."""
 
     iterations: int = MISSING
+    # rad or m: a tracking solve (a few iterations from the previous step's solution) ends, after
+    # its target ramp, at the first iteration that moves no coordinate of the state by more
+    tracking_converged_step: float = MISSING
     position_tolerance: float = MISSING  # m: a palm target counts as reached below this
     orientation_tolerance_deg: float = MISSING
     orientation_weight: float = MISSING  # relative to position (1.0)

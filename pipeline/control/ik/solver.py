@@ -18,6 +18,7 @@ import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -33,6 +34,20 @@ FEET = ("left_foot", "right_foot")
 
 # (free joints, balance joints that follow them, displacement groups (pattern, weight, names))
 Layout = tuple[set[str], set[str], list[tuple[str, float, list[str]]]]
+
+
+@dataclass
+class _Problem:
+    """A placo kinematics problem and its tasks (``WholeBodyIK._problem``)."""
+
+    solver: Any
+    feet: list  # frame tasks, FEET order
+    level: Any  # pelvis orientation
+    com: Any
+    pelvis: Any  # pelvis height (held, or ramped to a bound), or None
+    palms: list  # position task per target
+    rots: list  # orientation task per target with a rotation
+    postures: list  # (joints task, joint names)
 
 
 @dataclass
@@ -82,6 +97,7 @@ class WholeBodyIK:
         # (joint set, sides with a target) -> _layout's answer: matching the regular expressions
         # against every joint name at each solve cost a tenth of a tracking solve
         self._layouts: dict[tuple[str, frozenset[str]], Layout] = {}
+        self._problems: dict[tuple, _Problem] = {}
         self._balance_joints = {n for n in self.names if re.fullmatch(cfg.balance_joints, n)}
         self._load_collision_pairs()
 
@@ -155,17 +171,14 @@ class WholeBodyIK:
                 pts.append((T[:3, :3] @ np.array([sx * hx, sy * hy, 0.0]) + T[:3, 3])[:2])
         return _convex_hull(pts)[::-1]  # placo wants the polygon clockwise
 
-    def _attempt(
-        self,
-        qpos: np.ndarray,
-        targets: list[PalmTarget],
-        joint_set: JointSet,
-        iterations: int | None = None,
-        pelvis_height: float | None = None,
-        avoid_self: bool = False,
-    ):
+    def _problem(self, joint_set: JointSet, targets: list[PalmTarget], height: bool, avoid_self: bool) -> _Problem:
+        """The placo problem of this joint set, target layout, pelvis mode and self-collision
+        flag, built once: building it (solver, masks, a dozen tasks) cost a fifth of a tracking
+        solve, and its structure only depends on these. ``_attempt`` sets every target."""
+        key = (joint_set.name, tuple((t.site, t.rot is not None) for t in targets), height, avoid_self)
+        if key in self._problems:
+            return self._problems[key]
         placo, cfg, robot = self._placo, self.cfg, self.robot
-        self.map.to_placo(qpos)
         solver = placo.KinematicsSolver(robot)
         solver.enable_joint_limits(True)
         solver.enable_velocity_limits(False)
@@ -180,16 +193,18 @@ class WholeBodyIK:
         for name in self.names:
             if name not in free and name not in followers:
                 solver.mask_dof(name)
+        eye = np.eye(4)
+        feet = []
         for foot in FEET:
-            solver.add_frame_task(foot, robot.get_T_world_frame(foot)).configure(foot, "hard", 1.0, 1.0)
+            task = solver.add_frame_task(foot, eye)
+            task.configure(foot, "hard", 1.0, 1.0)
+            feet.append(task)
         # What that controller holds while standing: the pelvis at the feet's heading, level
         # down to the hip hinge's height and pitched forward below it, and the CoM over the
         # feet's midpoint (hard: a solution that differs is not the posture the robot ends up in).
-        feet = [robot.get_T_world_frame(f) for f in FEET]
-        heading = _mean_yaw(feet)
-        level = solver.add_orientation_task("pelvis", heading)
+        level = solver.add_orientation_task("pelvis", np.eye(3))
         level.configure("pelvis_level", "hard")
-        com = solver.add_com_task(np.mean([T[:3, 3] for T in feet], axis=0))
+        com = solver.add_com_task(np.zeros(3))
         com.mask.set_axises("xy")
         com.configure("com_centre", "hard")
         if avoid_self:
@@ -199,34 +214,72 @@ class WholeBodyIK:
         if joint_set.floating_base or any(n.startswith("waist") for n in free):
             trunk = solver.add_orientation_task("trunk", np.eye(3))
             trunk.configure("trunk", "soft", cfg.trunk_weight)
-        moving = []
-        if not joint_set.floating_base:  # the height the controller is commanded now
-            hold = solver.add_position_task("pelvis", robot.get_T_world_frame("pelvis")[:3, 3].copy())
-            hold.mask.set_axises("z")
-            hold.configure("pelvis_height", "hard")
-        elif pelvis_height is not None:
-            # Ramped with the palm targets: one hard jump to the bound, together with the
-            # other hard tasks, leaves the joint limits no feasible step.
-            start = robot.get_T_world_frame("pelvis")[:3, 3].copy()
-            height = solver.add_position_task("pelvis", start)
-            height.mask.set_axises("z")
-            height.configure("pelvis_height", "hard")
-            goal = start.copy()
-            goal[2] = pelvis_height
-            moving.append((height, start, goal))
+        pelvis = None
+        if not joint_set.floating_base or height:
+            # Without the floating base: the height the controller is commanded now. With it and
+            # a bound: ramped with the palm targets (one hard jump to the bound, together with
+            # the other hard tasks, leaves the joint limits no feasible step).
+            pelvis = solver.add_position_task("pelvis", np.zeros(3))
+            pelvis.mask.set_axises("z")
+            pelvis.configure("pelvis_height", "hard")
+        palms, rots = [], []
         for t in targets:
-            task = solver.add_position_task(t.site, np.asarray(t.pos, float))
+            task = solver.add_position_task(t.site, np.zeros(3))
             task.configure(f"{t.site}_pos", "soft", 1.0)
-            moving.append((task, robot.get_T_world_frame(t.site)[:3, 3].copy(), np.asarray(t.pos, float)))
+            palms.append(task)
             if t.rot is not None:
-                solver.add_orientation_task(t.site, t.rot).configure(f"{t.site}_rot", "soft", cfg.orientation_weight)
+                rot = solver.add_orientation_task(t.site, np.eye(3))
+                rot.configure(f"{t.site}_rot", "soft", cfg.orientation_weight)
+                rots.append(rot)
+        postures = []
         for pattern, weight, names in groups:
             posture = solver.add_joints_task()
-            posture.set_joints({n: robot.get_joint(n) for n in names})
             posture.configure(f"posture_{pattern}", "soft", weight)
+            postures.append((posture, names))
         solver.add_regularization_task(cfg.regularization)
+        problem = _Problem(solver, feet, level, com, pelvis, palms, rots, postures)
+        self._problems[key] = problem
+        return problem
+
+    def _attempt(
+        self,
+        qpos: np.ndarray,
+        targets: list[PalmTarget],
+        joint_set: JointSet,
+        iterations: int | None = None,
+        pelvis_height: float | None = None,
+        avoid_self: bool = False,
+    ):
+        cfg, robot = self.cfg, self.robot
+        self.map.to_placo(qpos)
+        bounded = joint_set.floating_base and pelvis_height is not None
+        p = self._problem(joint_set, targets, bounded, avoid_self)
+        feet = [robot.get_T_world_frame(f) for f in FEET]
+        for task, T in zip(p.feet, feet, strict=True):
+            task.T_world_frame = T
+        heading = _mean_yaw(feet)
+        p.com.target_world = np.mean([T[:3, 3] for T in feet], axis=0)
+        moving = []
+        if p.pelvis is not None:
+            start = robot.get_T_world_frame("pelvis")[:3, 3].copy()
+            p.pelvis.target_world = start
+            if bounded:
+                goal = start.copy()
+                goal[2] = pelvis_height
+                moving.append((p.pelvis, start, goal))
+        rots = iter(p.rots)
+        for t, task in zip(targets, p.palms, strict=True):
+            moving.append((task, robot.get_T_world_frame(t.site)[:3, 3].copy(), np.asarray(t.pos, float)))
+            if t.rot is not None:
+                next(rots).R_world_frame = t.rot
+        for posture, names in p.postures:
+            posture.set_joints({n: robot.get_joint(n) for n in names})
+        level, solver = p.level, p.solver
         # The targets travel from the palms' start to the goal over the first half of the
-        # iterations: one big jump lands large motions in local minima.
+        # iterations: one big jump lands large motions in local minima. A tracking solve
+        # (``iterations`` given, from the previous step's solution) then ends at the first
+        # iteration that moves no coordinate by more than ``tracking_converged_step``.
+        tracking = iterations is not None
         iterations = cfg.iterations if iterations is None else iterations
         ramp = max(1, iterations // 2)
         for k in range(iterations):
@@ -237,8 +290,11 @@ class WholeBodyIK:
             # target follows this solution's pelvis height
             z = float(robot.get_T_world_frame("pelvis")[2, 3])
             level.R_world_frame = heading @ _pitch(cfg.hip_hinge.pitch(z))
+            before = robot.state.q.copy() if tracking and k + 1 >= ramp else None  # state.q is a view
             solver.solve(True)
             robot.update_kinematics()
+            if before is not None and np.max(np.abs(robot.state.q - before)) < cfg.tracking_converged_step:
+                break
         pos_err, rot_err = {}, {}
         for t in targets:
             T = robot.get_T_world_frame(t.site)
@@ -297,7 +353,9 @@ class WholeBodyIK:
                 returns a reason to reject it, or None to accept.
             joint_sets: names of the sets to try (default: all, in escalation order).
             iterations: QP iterations per attempt (default: ``ik.iterations``); tracking a
-                slowly moving target from the previous solution needs only a few.
+                slowly moving target from the previous solution needs only a few. Given, the
+                solve is a tracking one: no target ramp, and these are at most (it ends once
+                converged, ``ik.tracking_converged_step``).
             pelvis_step: the largest pelvis height change from ``qpos`` (m), for tracking: a
                 solution may not raise or lower the pelvis faster than the controller does
                 (unbounded, a deep squat's solutions jumped 8 cm per step along the family

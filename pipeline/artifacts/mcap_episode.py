@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import heapq
 import json
+import math
 import os
 import sys
 from collections.abc import Iterator
@@ -28,6 +29,7 @@ from typing import Any, Literal
 
 import cv2
 import numpy as np
+import orjson
 from foxglove_schemas_protobuf.CompressedImage_pb2 import CompressedImage
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from google.protobuf.timestamp_pb2 import Timestamp
@@ -241,7 +243,7 @@ class EpisodeWriter:
 
     def _check_time(self, topic: str, t: float, strict: bool = True) -> int:
         t = float(t)
-        if not np.isfinite(t) or t < 0:
+        if not math.isfinite(t) or t < 0:
             raise ValueError(f"{topic}: time must be finite and >= 0, got {t!r}")
         last = self._last_t.get(topic)
         if last is not None and (t <= last if strict else t < last):
@@ -279,11 +281,12 @@ class EpisodeWriter:
         if row.shape != (len(cols),):
             raise ValueError(f"{topic}: sample shape {row.shape}, expected ({len(cols)},)")
         ns = self._check_time(topic, t)
-        try:
-            data = _dumps({"t": float(t), "data": row.tolist()})
-        except ValueError:
-            msg = f"{topic}: sample at t={t!r} has NaN/inf, which JSON cannot store"
-            raise ValueError(msg) from None
+        # orjson: a tenth of json's time per sample (recording every state of every generation
+        # trial), the same shortest round-tripping float text. It writes NaN/inf as null, which
+        # a message of numbers holds only then.
+        data = orjson.dumps({"t": float(t), "data": np.ascontiguousarray(row)}, option=orjson.OPT_SERIALIZE_NUMPY)
+        if b"null" in data:
+            raise ValueError(f"{topic}: sample at t={t!r} has NaN/inf, which JSON cannot store")
 
         def make() -> tuple[int, str, dict[str, str]]:
             schema = json.dumps(stream_json_schema(topic, cols)).encode()

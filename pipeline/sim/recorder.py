@@ -63,12 +63,17 @@ class StateRecorder:
         self.body_names = [m.body(i).name for i in self.body_ids]
         self.transforms = transforms
         self._states: list[tuple[float, np.ndarray]] = []
+        self._recorded = self._acted = False
 
     def record_state(self) -> None:
         d, t = self.env.data, self.env.time
-        self.w.add_stream_sample(QPOS, t, d.qpos, names=self.qpos_names)
-        self.w.add_stream_sample(QVEL, t, d.qvel, names=self.qvel_names)
-        self.w.add_stream_sample(CTRL, t, d.ctrl, names=self.ctrl_names)
+        # the column names go with a stream's first sample only (the writer compares them with
+        # the first's at every sample that has them)
+        first = not self._recorded
+        self.w.add_stream_sample(QPOS, t, d.qpos, names=self.qpos_names if first else None)
+        self.w.add_stream_sample(QVEL, t, d.qvel, names=self.qvel_names if first else None)
+        self.w.add_stream_sample(CTRL, t, d.ctrl, names=self.ctrl_names if first else None)
+        self._recorded = True
         if self.transforms:
             self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
         else:
@@ -83,7 +88,8 @@ class StateRecorder:
             self._states.clear()
 
     def record_action(self, action: np.ndarray) -> None:
-        self.w.add_stream_sample(ACTION, self.env.time, action, names=ACTION_NAMES)
+        self.w.add_stream_sample(ACTION, self.env.time, action, names=None if self._acted else ACTION_NAMES)
+        self._acted = True
 
 
 class RateRecorder:
@@ -110,13 +116,14 @@ class RateRecorder:
         self.rec.write_transforms()
 
     def __call__(self, env: SimEnv) -> None:
-        if env.time + 1e-9 >= self.next_state:
+        t = env.data.time + 1e-9  # called every control tick: one read of the time
+        if t >= self.next_state:
             self.rec.record_state()
             if self.on_state is not None:
                 self.on_state(env)
             self.frames += 1
             self.next_state += self.state_dt
-        if env.time + 1e-9 >= self.next_action:
+        if t >= self.next_action:
             self.rec.record_action(self.action())
             self.next_action += self.action_dt
 

@@ -19,7 +19,7 @@ from pipeline.control.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
 from pipeline.control.ik.solver import IKResult, PalmTarget, WholeBodyIK
 from pipeline.control.locomotion import LocomotionController
 from pipeline.sim.env import SimEnv
-from pipeline.sim.spatial import quat_yaw, rotate_z
+from pipeline.sim.spatial import quat_yaw
 
 DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
 
@@ -184,26 +184,35 @@ class WholeBodyController:
         vmax = np.asarray(w.max_speed, float)
         self.action.command[3] = w.pelvis_height  # knees bent: the gait needs the travel
 
-        def arrived() -> bool:
-            pos, heading = self.base_pose
-            return math.hypot(x - pos[0], y - pos[1]) < w.position_tolerance and abs(
-                _wrap(yaw - heading)
-            ) < math.radians(w.yaw_tolerance_deg)
+        # These run every control tick of a walk: plain float arithmetic on the pelvis pose (the
+        # same operations as on numpy scalars, so the same commands) at a fifth of the cost.
+        vx, vy, vyaw = (float(v) for v in vmax)
+        tol, tol_yaw = w.position_tolerance, math.radians(w.yaw_tolerance_deg)
+
+        def pose() -> tuple[float, float, float]:
+            a = self.scene.robot.base_qpos_adr
+            q = self.env.data.qpos[a : a + 7].tolist()
+            return q[0], q[1], quat_yaw(q[3:7])
+
+        def arrived(px: float, py: float, heading: float) -> bool:
+            return math.hypot(x - px, y - py) < tol and abs(_wrap(yaw - heading)) < tol_yaw
 
         def update(_t: float) -> None:
-            pos, heading = self.base_pose
-            err = rotate_z(np.array([x - pos[0], y - pos[1], 0.0]), -heading)[:2]
-            cmd = np.clip(w.gain_xy * err, -vmax[:2], vmax[:2])
-            speed = np.linalg.norm(cmd)
-            if 0 < speed < w.min_speed and np.linalg.norm(err) > w.position_tolerance:
-                cmd *= w.min_speed / speed
-            yaw_rate = float(np.clip(w.gain_yaw * _wrap(yaw - heading), -vmax[2], vmax[2]))
-            if arrived():
-                cmd, yaw_rate = np.zeros(2), 0.0
-            self.action.command[:3] = [cmd[0], cmd[1], yaw_rate]
+            px, py, heading = pose()
+            if arrived(px, py, heading):
+                self.action.command[:3] = [0.0, 0.0, 0.0]
+                return
+            c, s = math.cos(-heading), math.sin(-heading)
+            ex, ey = c * (x - px) - s * (y - py), s * (x - px) + c * (y - py)  # body frame (as rotate_z)
+            cx, cy = min(max(w.gain_xy * ex, -vx), vx), min(max(w.gain_xy * ey, -vy), vy)
+            speed = float(np.linalg.norm([cx, cy]))
+            if 0 < speed < w.min_speed and np.linalg.norm([ex, ey]) > tol:
+                cx, cy = cx * (w.min_speed / speed), cy * (w.min_speed / speed)
+            yaw_rate = min(max(w.gain_yaw * _wrap(yaw - heading), -vyaw), vyaw)
+            self.action.command[:3] = [cx, cy, yaw_rate]
 
         def settled() -> bool:
-            return arrived() and not self.loco.status.walking
+            return arrived(*pose()) and not self.loco.status.walking
 
         result = self._run(timeout_s, until=settled, update=update)
         self.action.command[:3] = 0.0

@@ -12,6 +12,7 @@ is reported.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import math
@@ -89,11 +90,18 @@ class WholeBodyIK:
         size = sole_size if sole_size is not None else robot_cfg.feet.sole_size
         self.half_sole = np.asarray(size[:2], float) / 2.0
         self.pelvis_range = tuple(float(v) for v in cfg.pelvis_height_range)
-        self._model = scene.model
-        self._data = mujoco.MjData(scene.model)
         self._robot_bodies = {int(b) for b in scene.robot.body_ids}
         self._robot_mask = np.zeros(scene.model.nbody, bool)
         self._robot_mask[list(self._robot_bodies)] = True
+        # self_collision's model: the scene's with every geom but the robot's out of collision,
+        # so the check after each solve skips the narrow phase of palm against object meshes
+        # (robot-robot contacts are the same; fixture poses, set in the scene's model at each
+        # reset, do not matter to it)
+        self._model = copy.deepcopy(scene.model)
+        others = ~self._robot_mask[self._model.geom_bodyid]
+        self._model.geom_contype[others] = 0
+        self._model.geom_conaffinity[others] = 0
+        self._data = mujoco.MjData(self._model)
         # (joint set, sides with a target) -> _layout's answer: matching the regular expressions
         # against every joint name at each solve cost a tenth of a tracking solve
         self._layouts: dict[tuple[str, frozenset[str]], Layout] = {}
@@ -282,10 +290,12 @@ class WholeBodyIK:
         tracking = iterations is not None
         iterations = cfg.iterations if iterations is None else iterations
         ramp = max(1, iterations // 2)
+        moving = [(task, start, goal - start) for task, start, goal in moving]
         for k in range(iterations):
             s = min(1.0, (k + 1) / ramp)
-            for task, start, goal in moving:
-                task.target_world = start + s * (goal - start)
+            if k < ramp:  # past the ramp the targets stay at the goal
+                for task, start, delta in moving:
+                    task.target_world = start + s * delta
             # the controller pitches the pelvis forward as it goes down (stand.hip_hinge): the
             # target follows this solution's pelvis height
             z = float(robot.get_T_world_frame("pelvis")[2, 3])

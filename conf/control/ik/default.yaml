@@ -1,10 +1,10 @@
 # Whole-body IK with placo on the simulated G1 MJCF (pipeline/control/ik).
 iterations: 60
 # A tracking solve (control.facade.follow: at most follow.iterations from the previous step's
-# solution) ends, once its targets have reached their goal, at the first iteration that moves
-# no coordinate of the robot's state (rad, m) by more than this: 6.5 of 8 iterations on
-# average, solutions within 1e-4 of the full 8 (fewer iterations, or no target ramp, changed
-# box_lift_floor's lift enough for a hip to touch the box).
+# solution) ends, once its targets have reached their goal, at the first iteration whose step
+# is under this in every coordinate (rad, m): 6.5 of 8 iterations on average, solutions within
+# 1e-4 of the full 8 (fewer iterations, or no target ramp, changed box_lift_floor's lift
+# enough for a hip to touch the box).
 tracking_converged_step: 1.0e-4
 position_tolerance: 0.01
 orientation_tolerance_deg: 8.0

@@ -41,7 +41,8 @@ class IKConfig:
 
     iterations: int = MISSING
     # rad or m: a tracking solve (a few iterations from the previous step's solution) ends, after
-    # its target ramp, at the first iteration that moves no coordinate of the state by more
+    # its target ramp, at the first iteration whose step (placo's, in velocity coordinates) is
+    # under this in every coordinate
     tracking_converged_step: float = MISSING
     position_tolerance: float = MISSING  # m: a palm target counts as reached below this
     orientation_tolerance_deg: float = MISSING

@@ -266,7 +266,7 @@ class WholeBodyIK:
         for task, T in zip(p.feet, feet, strict=True):
             task.T_world_frame = T
         heading = _mean_yaw(feet)
-        p.com.target_world = np.mean([T[:3, 3] for T in feet], axis=0)
+        p.com.target_world = (feet[0][:3, 3] + feet[1][:3, 3]) / 2.0  # their midpoint
         moving = []
         if p.pelvis is not None:
             start = robot.get_T_world_frame("pelvis")[:3, 3].copy()
@@ -286,24 +286,26 @@ class WholeBodyIK:
         # The targets travel from the palms' start to the goal over the first half of the
         # iterations: one big jump lands large motions in local minima. A tracking solve
         # (``iterations`` given, from the previous step's solution) then ends at the first
-        # iteration that moves no coordinate by more than ``tracking_converged_step``.
+        # iteration whose step is under ``tracking_converged_step`` in every coordinate.
         tracking = iterations is not None
         iterations = cfg.iterations if iterations is None else iterations
         ramp = max(1, iterations // 2)
         moving = [(task, start, goal - start) for task, start, goal in moving]
+        level_z = math.nan
         for k in range(iterations):
             s = min(1.0, (k + 1) / ramp)
             if k < ramp:  # past the ramp the targets stay at the goal
                 for task, start, delta in moving:
                     task.target_world = start + s * delta
             # the controller pitches the pelvis forward as it goes down (stand.hip_hinge): the
-            # target follows this solution's pelvis height
+            # target follows this solution's pelvis height (unchanged while it holds still)
             z = float(robot.get_T_world_frame("pelvis")[2, 3])
-            level.R_world_frame = heading @ _pitch(cfg.hip_hinge.pitch(z))
-            before = robot.state.q.copy() if tracking and k + 1 >= ramp else None  # state.q is a view
-            solver.solve(True)
+            if z != level_z:
+                level.R_world_frame = heading @ _pitch(cfg.hip_hinge.pitch(z))
+                level_z = z
+            step = solver.solve(True)  # the configuration change (velocity coordinates)
             robot.update_kinematics()
-            if before is not None and np.max(np.abs(robot.state.q - before)) < cfg.tracking_converged_step:
+            if tracking and k + 1 >= ramp and max(step.max(), -step.min()) < cfg.tracking_converged_step:
                 break
         pos_err, rot_err = {}, {}
         for t in targets:

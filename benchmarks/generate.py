@@ -11,7 +11,9 @@ controlled physics for the same motions, and raw ``mj_step`` replaying its contr
 physics throughput.
 
 ``efficiency`` = generation's simulated seconds per wall second / the bare controller's
-real-time factor (1.0: planning, IK, collision checks and recording cost nothing).
+real-time factor (1.0: planning, IK, collision checks and recording cost nothing);
+``efficiency_cpu`` is the same ratio in process CPU time, which other jobs on the machine do
+not skew.
 Writes benchmarks/results/generate.json.
 
     python benchmarks/generate.py [--tasks box_lift,push_button] [--trials 10] [--profile default]
@@ -69,7 +71,7 @@ def bare_controller(cfg, episodes: list[Path]) -> dict:
     controller.on_tick[:] = [lambda e: ctrls.append(e.data.ctrl.copy())]
     per_tick = max(1, round(cfg.sim.physics_hz / cfg.sim.control_hz))
     dt = 1.0 / cfg.sim.dataset_hz
-    sim_s = wall = raw_sim = raw_wall = 0.0
+    sim_s = wall = cpu = raw_sim = raw_wall = 0.0
     status = []
     for path in episodes:
         ep = read_episode(path)
@@ -81,13 +83,14 @@ def bare_controller(cfg, episodes: list[Path]) -> dict:
         start = mujoco.MjData(env.model)
         mujoco.mj_copyData(start, env.model, env.data)
         ctrls.clear()
-        t0, w0 = env.time, time.perf_counter()
+        t0, w0, c0 = env.time, time.perf_counter(), time.process_time()
         result = None
         for action in ep.streams[ACTION].data:
             result = controller.act(action, dt)
             if not result.ok:  # open loop, a replay may end early; its time still counts
                 break
         wall += time.perf_counter() - w0
+        cpu += time.process_time() - c0
         sim_s += env.time - t0
         status.append(result.status if result is not None else "empty")
         data = mujoco.MjData(env.model)
@@ -101,7 +104,8 @@ def bare_controller(cfg, episodes: list[Path]) -> dict:
         raw_sim += len(ctrls) * per_tick * env.model.opt.timestep
     controller.on_tick.clear()
     return {"episodes": len(episodes), "replay_status": status, "sim_s": sim_s, "wall_s": wall,
-            "rtf": sim_s / wall if wall else None, "raw_rtf": raw_sim / raw_wall if raw_wall else None}  # fmt: skip
+            "rtf": sim_s / wall if wall else None, "cpu_s": cpu, "cpu_rtf": sim_s / cpu if cpu else None,
+            "raw_rtf": raw_sim / raw_wall if raw_wall else None}  # fmt: skip
 
 
 def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
@@ -113,8 +117,17 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     prep_s = time.perf_counter() - w0
     out = root / task / "bench_trials"
     prepare_trials_dir(out, "benchmark")
-    make = functools.partial(generate_demos.build_runner, cfg, str(paths.annotate_skills.skills),
-                             str(paths.annotate_skills.episode))  # fmt: skip
+    build = functools.partial(generate_demos.build_runner, cfg, str(paths.annotate_skills.skills),
+                              str(paths.annotate_skills.episode))  # fmt: skip
+    build_cpu = 0.0
+
+    def make():
+        nonlocal build_cpu
+        c0 = time.process_time()
+        runner = build()
+        build_cpu += time.process_time() - c0
+        return runner
+
     cpu0, w0 = time.process_time(), time.perf_counter()
     results = run_trials(make, out, cfg.generate_demos)
     cpu_min, wall = (time.process_time() - cpu0) / 60.0, time.perf_counter() - w0
@@ -130,6 +143,11 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
         if not r.accepted:
             failures[r.reason] = failures.get(r.reason, 0) + 1
     gen_rtf = sim_s / trial_wall
+    # The same ratio in CPU time (the trials' process time, the runner's construction left out as
+    # the wall figure leaves it out): on a machine shared with other jobs, the wall ratio compares
+    # two phases run under different load (0.67-1.29 across one run's tasks, beside 4 other
+    # processes on 2 cores), CPU time is what each phase itself spent.
+    gen_cpu_rtf = sim_s / (cpu_min * 60.0 - build_cpu)
     return {
         "trials": len(rs),
         "accepted": accepted,
@@ -137,6 +155,7 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
         "demos_per_cpu_min": accepted / cpu_min,
         "physics_share": physics / trial_wall,
         "efficiency": gen_rtf / bare["rtf"] if bare["rtf"] else None,
+        "efficiency_cpu": gen_cpu_rtf / bare["cpu_rtf"] if bare["cpu_rtf"] else None,
         "generation_rtf": gen_rtf,
         "sim_s_per_trial": sim_s / len(rs),
         "wall_s_per_trial": trial_wall / len(rs),
@@ -169,12 +188,14 @@ def main() -> None:
             else:
                 print(f"{task:24s} {r['accepted']:3d}/{r['trials']:<3d} success {r['success_rate']:.0%}  "
                       f"{r['demos_per_cpu_min']:.1f} demos/CPU-min  physics {r['physics_share']:.0%}  "
-                      f"efficiency {r['efficiency']:.2f}  ({r['failures']})")  # fmt: skip
+                      f"efficiency {r['efficiency']:.2f} (CPU {r['efficiency_cpu']:.2f})  "
+                      f"({r['failures']})")  # fmt: skip
     ok = [r for r in tasks.values() if "error" not in r]
     summary = {
         "tasks_ok": len(ok),
         "min_success_rate": min((r["success_rate"] for r in ok), default=None),
         "min_efficiency": min((r["efficiency"] for r in ok), default=None),
+        "min_efficiency_cpu": min((r["efficiency_cpu"] for r in ok), default=None),
         "targets": {"success_rate": 0.8, "efficiency": 0.75},
     }
     path = write_result(args.out, {"benchmark": "generate", "profile": args.profile, "trials": args.trials,

@@ -699,6 +699,12 @@ generate_demos:
   palm_feedback:
     gain: 0.0
     max_offset: 0.03
+  level_release:
+    gain: 0.2
+    tolerance_deg: 1.5
+    max_angle_deg: 20.0
+    check_s: 0.2
+    max_s: 1.6
   settle_s: 0.5
   walk_timeout_s: 30.0
   stance_tolerance:

@@ -15,6 +15,10 @@ track_orientation: true
 # and the feedback's extra press tips the pushed cart into the hips (push_shelf_forward 1/5
 # trials with gain 0.1, 4/5 without).
 palm_feedback: {gain: 0.0, max_offset: 0.03}
+# Level the held object before a release (to the tilt the source left it at; see the schema):
+# drill_pnp's drill came down standing on one battery edge, 8-11 deg tilted, and tipped over
+# that edge once released (docs/generate.md).
+level_release: {gain: 0.2, tolerance_deg: 1.5, max_angle_deg: 20.0, check_s: 0.2, max_s: 1.6}
 settle_s: 0.5
 walk_timeout_s: 30.0
 # The last walk before a skill stops this close to the stance (the facade's default is 5 cm,

@@ -37,6 +37,22 @@ class StanceTolerance:
 
 
 @dataclass
+class LevelRelease:
+    """Before a release inside a replayed motion, the one held object that touches something
+    besides the robot is levelled to the tilt it came to rest at in the source after that
+    release: each step the grasping palms turn about its support contacts by ``gain`` x the
+    measured tilt (at most ``max_angle_deg`` in all), checked every ``check_s`` until within
+    ``tolerance_deg``, for at most ``max_s`` or until a check finds no progress.
+    ``max_s=0``: released as replayed."""
+
+    gain: float = MISSING
+    tolerance_deg: float = MISSING
+    max_angle_deg: float = MISSING
+    check_s: float = MISSING
+    max_s: float = MISSING
+
+
+@dataclass
 class RenderSettings:
     cameras: list[str] = MISSING
     image_height: int = MISSING
@@ -59,6 +75,7 @@ class GenerateConfig:
     locomotion_interleaving: bool = MISSING  # False: retarget from the start stance (DexMimicGen)
     track_orientation: bool = MISSING  # palm orientation targets too (else positions only)
     palm_feedback: PalmFeedback = field(default_factory=PalmFeedback)
+    level_release: LevelRelease = field(default_factory=LevelRelease)
     settle_s: float = MISSING  # standing time after the last skill before judging
     walk_timeout_s: float = MISSING
     stance_tolerance: StanceTolerance = field(default_factory=StanceTolerance)

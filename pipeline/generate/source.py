@@ -1,7 +1,7 @@
 """What a trial takes from the source demonstration's recorded streams, beyond the adapted palm
 poses: where a skill really starts when the source was still walking, the source's transfer
 walk (its speed caps and turn) before a skill, its palm motion after the last skill (the tail),
-and its grasp signals along a replayed segment."""
+its grasp signals along a replayed segment and the tilt it left an object at after a release."""
 
 from __future__ import annotations
 
@@ -24,6 +24,9 @@ SOURCE_SPEED_FLOOR = 0.25
 # The source's palm motion after the last skill (a retreat after a release) is replayed up to
 # its last sample faster than this (m/s); the standing still after it is the settle's.
 TAIL_SPEED = 0.02
+# A released object is at rest once it turns less than this in this long (its settled tilt).
+REST_TURN_DEG = 0.2
+REST_WINDOW_S = 0.2
 
 
 class SourceReplay:
@@ -140,6 +143,27 @@ class SourceReplay:
         if not len(moving):
             return {}
         return {ee: p[: moving[-1] + 2] for ee, p in out.items()}
+
+    def rest_up(self, obj: str, t: float) -> np.ndarray | None:
+        """The world vertical in object ``obj``'s frame in the source once the object came to
+        rest after time ``t`` (s; a release: how the source left it standing), None without
+        the source's states or for an object without a free joint. At rest: the first frame
+        from which it stays within ``REST_TURN_DEG`` for ``REST_WINDOW_S``, else the last.
+        Fixtures only turn about the vertical, so a tilt in the world is a tilt on the place's
+        target."""
+        src, entity = self.qpos, self.env.scene.entities[obj]
+        if src is None or entity.free_qpos_adr is None:
+            return None
+        a = entity.free_qpos_adr + 3
+        quats = src.data[:, a : a + 4]
+        window = max(1, round(REST_WINDOW_S * self.state_hz))
+        f = min(max(round(t * self.state_hz), 0), len(src.t) - 1)
+        still = math.cos(math.radians(REST_TURN_DEG) / 2.0)  # |q0 . q1| of that turn
+        while f + window < len(src.t) and np.min(np.abs(quats[f + 1 : f + window + 1] @ quats[f])) < still:
+            f += 1
+        r = np.zeros(9)
+        mujoco.mju_quat2Mat(r, quats[f])
+        return r.reshape(3, 3)[2].copy()  # R.T @ e_z
 
     def grasp_at(self, plan: SkillPlan, k: int) -> np.ndarray:
         """Source grasp signals at segment step ``k`` (the dataset rate, from the segment start)."""

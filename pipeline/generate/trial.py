@@ -20,6 +20,7 @@ from pipeline.control.facade.controller import COLLIDED, FELL, TIMEOUT, UNREACHA
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.generate.adapt import SkillPlan, object_pose, world_stance, world_targets
 from pipeline.generate.config import GenerateConfig
+from pipeline.generate.level import STALLED, Leveller, release_step, support_points
 from pipeline.generate.route import RoutePlanner
 from pipeline.generate.seeds import trial_seed
 from pipeline.generate.source import SourceReplay
@@ -78,6 +79,7 @@ class TrialRunner:
         self.walk_speeds = {name: self.source.walk_speed(plan, adapted) for name, plan in self.plans.items()}
         self.source_turns = {name: self.source.turn(plan, adapted) for name, plan in self.plans.items()}
         self._frozen: dict[str, tuple] = {}  # each replayed skill's object pose at its start
+        self._levelled: Leveller | None = None  # the last group's levelling, kept by its tail
 
     # ----------------------------------------------------------------- setup
     def _initial_state(self, seed: int, rng: np.random.Generator) -> None:
@@ -214,7 +216,8 @@ class TrialRunner:
         return "predicate_false"
 
     def _run_group(self, names: list[str], rng, result: TrialResult) -> bool:
-        env, c, gen = self.env, self.controller, self.gen
+        env, gen = self.env, self.gen
+        self._levelled = None
         plans = [self.plans[n] for n in names]
         lead = plans[0]
         pos, rot = object_pose(env.model, env.data, lead.object)
@@ -276,17 +279,15 @@ class TrialRunner:
         def noise() -> np.ndarray:
             return rng.normal(0.0, gen.motion_noise, size=17) if gen.motion_noise > 0 else np.zeros(17)
 
-        follow = c.follow(targets, grasp, steps, env.scene.sim_cfg.dataset_hz, noise=noise)
-        result.skills.append({"skills": names, "status": follow.status, "joint_set": follow.details.get("joint_set")})
-        if not follow.ok:
-            return self._fail(follow, result, names)
-        return True
+        t0 = lead.frames[0] / self.state_hz
+        return self._replay(targets, grasp, steps, lambda k: t0 + k / env.scene.sim_cfg.dataset_hz, names, result,
+                            noise)  # fmt: skip
 
     def _run_tail(self, names: list[str], result: TrialResult) -> bool:
         """After the last skill, the source's palm motion that followed it (the retreat from a
         released object: without it the palm rests on what it just set down), relative to the
         replay's last palm targets, in the object's frame."""
-        env, c = self.env, self.controller
+        env = self.env
         tails = {}
         for plan in (self.plans[n] for n in names):
             pos, rot = self._frozen[plan.name]
@@ -310,13 +311,65 @@ class TrialRunner:
         def grasp(k: int) -> np.ndarray:
             return self.source.grasp_at_time((end + k * step) / self.state_hz)
 
-        follow = c.follow(targets, grasp, steps, env.scene.sim_cfg.dataset_hz)
-        result.skills.append(
-            {"skills": ["tail"], "status": follow.status, "joint_set": follow.details.get("joint_set")}
+        return self._replay(targets, grasp, steps, lambda k: (end + k * step) / self.state_hz, [*names, "tail"],
+                            result)  # fmt: skip
+
+    def _replay(self, targets, grasp, steps: int, time_of, names: list[str], result: TrialResult,
+                noise=None) -> bool:  # fmt: skip
+        """The facade's ``follow`` of ``steps`` replayed steps (``time_of(k)``: step ``k``'s time
+        in the source); before a release among them the held object is levelled (``_level``)
+        and the replay goes on from the release, its holding palms moved as the levelling moved
+        them (so is the group's tail: the retreat starts where the palm is)."""
+        c, hz = self.controller, self.env.scene.sim_cfg.dataset_hz
+        cut = release_step(grasp, steps, c.action.grasp) if self.gen.level_release.max_s > 0 else None
+
+        def moved(k: int) -> list[PalmTarget]:
+            return targets(k) if self._levelled is None else self._levelled.apply(targets(k))
+
+        def run(a: int, b: int, tag: list[str]) -> bool:
+            follow = c.follow(lambda k: moved(a + k), lambda k: grasp(a + k), b - a, hz, noise=noise)
+            result.skills.append({"skills": tag, "status": follow.status, "joint_set": follow.details.get("joint_set")})
+            return follow.ok or self._fail(follow, result, tag)
+
+        if cut is None:
+            return run(0, steps, names)
+        if cut > 0 and not run(0, cut, names):
+            return False
+        return self._level(moved(max(cut - 1, 0)), time_of(cut), names, result, noise) and run(
+            cut, steps, [*names, "release"]
         )
-        if not follow.ok:
-            return self._fail(follow, result, [*names, "tail"])
-        return True
+
+    def _level(self, hold: list[PalmTarget], t_release: float, names: list[str], result: TrialResult,
+               noise=None) -> bool:  # fmt: skip
+        """Before a release: the one held object, standing on something, turned by the grasping
+        palms to the tilt it came to rest at in the source after ``t_release``
+        (``level.Leveller``), in follows of ``check_s`` until within ``tolerance_deg``, after
+        ``max_s`` or once a check finds no progress (config: level_release). Nothing to level
+        (no such object, one in the air, one within tolerance) takes no time."""
+        env, c, lv = self.env, self.controller, self.gen.level_release
+        held = self.route.held_objects()
+        up = self.source.rest_up(held[0], t_release) if len(held) == 1 else None
+        if up is None or not support_points(env, held[0]):
+            return True
+        sides = {side for side, g in zip(("left", "right"), c.action.grasp, strict=True) if g > 0}
+        grip = c.action.grasp.copy()
+        leveller = Leveller(env, held[0], up, hold, sides, lv.gain, math.radians(lv.max_angle_deg))
+        hz = env.scene.sim_cfg.dataset_hz
+        chunk, spent, tol = max(1, round(lv.check_s * hz)), 0, math.radians(lv.tolerance_deg)
+        follow, self._levelled = None, leveller
+        tilted, last = float(np.linalg.norm(leveller.error())), math.inf
+        while spent < round(lv.max_s * hz) and tol < tilted < STALLED * last:
+            follow = c.follow(leveller, lambda k: grip, chunk, hz, noise=noise)
+            spent += chunk
+            if not follow.ok:
+                break
+            tilted, last = float(np.linalg.norm(leveller.error())), tilted
+        if follow is None:
+            return True
+        result.skills.append({"skills": [*names, "level"], "status": follow.status,
+                              "joint_set": follow.details.get("joint_set"), "level_s": spent / hz,
+                              "tilt_deg": math.degrees(float(np.linalg.norm(leveller.error())))})  # fmt: skip
+        return follow.ok or self._fail(follow, result, [*names, "level"])
 
     def _fail(self, motion, result: TrialResult, names: list[str]) -> bool:
         result.reason = {UNREACHABLE: "ik_infeasible", COLLIDED: "collided", FELL: "fell",

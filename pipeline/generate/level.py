@@ -23,6 +23,9 @@ UP = np.array([0.0, 0.0, 1.0])
 # stands flat on the table cannot turn further (the source's object may rest a degree or two
 # off its own), and turning on would only wind the palm out of reach.
 STALLED = 0.9
+# The object turns only while it is this still (rad/s): a swinging object's tilt says nothing of
+# how it will rest, and turning the palms after a swing only pumps it.
+STILL = 0.3
 
 
 def release_step(grasp: Callable[[int], np.ndarray], steps: int, before: np.ndarray) -> int | None:
@@ -80,7 +83,7 @@ class Leveller:
     before the release) turned step by step by ``gain`` x the measured tilt of object ``obj``
     (``up_in_body``: the world vertical in its frame in the source, at rest after the release) about the
     centroid of its support contacts, ``max_angle`` rad in all. Only the palms of ``sides``
-    (those holding it) turn; ``apply`` turns later targets (the release, the retreat) alike."""
+    (those holding it) turn; ``apply`` moves later targets (the release, the retreat) alike."""
 
     def __init__(self, env: SimEnv, obj: str, up_in_body: np.ndarray, hold: list[PalmTarget],
                  sides: set[str], gain: float, max_angle: float):  # fmt: skip
@@ -99,26 +102,39 @@ class Leveller:
         return tilt(self.env.data.xmat[self.body].reshape(3, 3), self.up)
 
     def apply(self, targets: list[PalmTarget]) -> list[PalmTarget]:
-        """``targets`` with the holding palms' moved by the turns so far."""
-        return [
-            PalmTarget(t.site, self.rot @ t.pos + self.shift, None if t.rot is None else self.rot @ t.rot)
-            if t.site.split("_")[0] in self.sides
-            else t
-            for t in targets
-        ]
+        """``targets`` with the holding palms' moved as the turns so far moved their hold: by
+        the same displacement and turned alike. A displacement, not the turn about the support:
+        a retreat's targets 15 cm above the hold would swing out by that lever (a 10 deg turn
+        put one 5 cm out of reach)."""
+        hold = {t.site: t.pos for t in self.hold}
+        out = []
+        for t in targets:
+            if t.site.split("_")[0] not in self.sides:
+                out.append(t)
+                continue
+            h = hold.get(t.site, t.pos)
+            moved = self.rot @ h + self.shift - h
+            out.append(PalmTarget(t.site, t.pos + moved, None if t.rot is None else self.rot @ t.rot))
+        return out
+
+    def still(self) -> bool:
+        """Whether the object turns slower than ``STILL``."""
+        return float(np.linalg.norm(self.env.data.cvel[self.body][:3])) < STILL
 
     def __call__(self, k: int) -> list[PalmTarget]:
-        """The next step's targets: the hold turned once more, by ``gain`` x the tilt now."""
-        if self._at != self.env.time:
-            self._at = self.env.time
-            step = self.gain * self.error()
-            angle = float(np.linalg.norm(step))
-            room = max(self.max_angle - self.turned, 0.0)
-            if angle > room:
-                step, angle = step * room / angle, room
-            points = support_points(self.env, self.obj)
-            if angle > 0.0 and points:  # lifted off (no pivot): hold the last targets
-                r, pivot = rotation(step), np.mean(points, axis=0)
-                self.rot, self.shift = r @ self.rot, r @ self.shift + pivot - r @ pivot
-                self.turned += angle
+        """The next step's targets: the hold turned once more, by ``gain`` x the tilt now (held
+        while the object still swings)."""
+        if self._at == self.env.time or not self.still():
+            return self.apply(self.hold)
+        self._at = self.env.time
+        step = self.gain * self.error()
+        angle = float(np.linalg.norm(step))
+        room = max(self.max_angle - self.turned, 0.0)
+        if angle > room:
+            step, angle = step * room / angle, room
+        points = support_points(self.env, self.obj)
+        if angle > 0.0 and points:  # lifted off (no pivot): hold the last targets
+            r, pivot = rotation(step), np.mean(points, axis=0)
+            self.rot, self.shift = r @ self.rot, r @ self.shift + pivot - r @ pivot
+            self.turned += angle
         return self.apply(self.hold)

@@ -358,12 +358,14 @@ class TrialRunner:
         chunk, spent, tol = max(1, round(lv.check_s * hz)), 0, math.radians(lv.tolerance_deg)
         follow, self._levelled = None, leveller
         tilted, last = float(np.linalg.norm(leveller.error())), math.inf
-        while spent < round(lv.max_s * hz) and tol < tilted < STALLED * last:
+        while spent < round(lv.max_s * hz) and (tol < tilted < STALLED * last or not leveller.still()):
+            turned = leveller.turned
             follow = c.follow(leveller, lambda k: grip, chunk, hz, noise=noise)
             spent += chunk
             if not follow.ok:
                 break
-            tilted, last = float(np.linalg.norm(leveller.error())), tilted
+            if leveller.turned > turned:  # progress is judged over checks that turned it
+                tilted, last = float(np.linalg.norm(leveller.error())), tilted
         if follow is None:
             return True
         result.skills.append({"skills": [*names, "level"], "status": follow.status,

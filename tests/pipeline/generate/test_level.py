@@ -95,8 +95,10 @@ def test_palms_turn_the_object_level_about_its_support(env):
     # the same rigid motion puts the drill (held rigidly by that palm) level
     _pose(env, lv.rot, pivot)
     assert np.linalg.norm(tilt(env.data.xmat[env.scene.entities["drill"].body_id].reshape(3, 3), up)) < 1e-3
-    # later targets (the release, the retreat) move alike
+    # later targets (the release, the retreat) move as the hold did, without swinging out
     assert np.allclose(lv.apply([palm])[0].pos, right.pos)
+    retreat = PalmTarget("right_palm", palm.pos + [0.0, 0.0, 0.15], np.eye(3))
+    assert np.allclose(lv.apply([retreat])[0].pos - retreat.pos, right.pos - palm.pos)
 
 
 def test_a_turn_is_bounded_and_needs_a_support(env):

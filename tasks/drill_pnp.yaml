@@ -115,7 +115,11 @@ demo:
     - {label: approach, walk_to: {object: drill, pos: [-0.34, 0.14], yaw_deg: 0.0}}
     - {label: raise, reach: {object: drill, palms: {right_palm: [-0.111, -0.06, 0.311]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.04}}
     - {label: pre_contact, reach: {object: drill, palms: {right_palm: [-0.011, -0.02, 0.261]}, orient: {right_palm: [0.0, 60.0, 0.0]}}}
-    - {label: contact, reach: {object: drill, palms: {right_palm: [-0.011, -0.02, 0.201]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.02}}
+    # 1.2 cm inside the motor (drill_lift's 2.5 cm): the fingertip stopped on the top is
+    # within the reach's tolerance, so the reach does not refine (each refinement aims the miss
+    # deeper: the source's commanded palm went 6 cm into the motor and pressed it for 2.5 s
+    # before the grasp, and replays of that press tipped the drill over in 4 of 20 trials).
+    - {label: contact, reach: {object: drill, palms: {right_palm: [-0.011, -0.02, 0.211]}, orient: {right_palm: [0.0, 60.0, 0.0]}, tolerance: 0.02}}
     - {label: grasp, grasp: {right: 1.0}}
     # Up 12 cm and 8 cm back: the battery clears the table by ~7 cm, close to the body.
     - {label: lift, move: {palms: {right_palm: [-0.08, 0.0, 0.12]}}}

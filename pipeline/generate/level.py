@@ -23,8 +23,8 @@ UP = np.array([0.0, 0.0, 1.0])
 # stands flat on the table cannot turn further (the source's object may rest a degree or two
 # off its own), and turning on would only wind the palm out of reach.
 STALLED = 0.9
-# The object turns only while it is this still (rad/s): a swinging object's tilt says nothing of
-# how it will rest, and turning the palms after a swing only pumps it.
+# The object is levelled only while it is this still (rad/s): a swinging object's tilt says
+# nothing of how it will rest, and turning the palms after a swing only pumps it.
 STILL = 0.3
 
 

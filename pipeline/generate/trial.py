@@ -345,7 +345,9 @@ class TrialRunner:
         palms to the tilt it came to rest at in the source after ``t_release``
         (``level.Leveller``), in follows of ``check_s`` until within ``tolerance_deg``, after
         ``max_s`` or once a check finds no progress (config: level_release). Nothing to level
-        (no such object, one in the air, one within tolerance) takes no time."""
+        (no such object, one in the air, one within tolerance) takes no time, and an object still
+        moving is released as replayed: holding a drill that is coming over on one edge while
+        the palm catches up with its last target only tipped it further (2 of 20 trials)."""
         env, c, lv = self.env, self.controller, self.gen.level_release
         held = self.route.held_objects()
         up = self.source.rest_up(held[0], t_release) if len(held) == 1 else None
@@ -354,11 +356,13 @@ class TrialRunner:
         sides = {side for side, g in zip(("left", "right"), c.action.grasp, strict=True) if g > 0}
         grip = c.action.grasp.copy()
         leveller = Leveller(env, held[0], up, hold, sides, lv.gain, math.radians(lv.max_angle_deg))
+        if not leveller.still():  # still coming down or swinging: held on, the palm drives it on
+            return True
         hz = env.scene.sim_cfg.dataset_hz
         chunk, spent, tol = max(1, round(lv.check_s * hz)), 0, math.radians(lv.tolerance_deg)
         follow, self._levelled = None, leveller
         tilted, last = float(np.linalg.norm(leveller.error())), math.inf
-        while spent < round(lv.max_s * hz) and (tol < tilted < STALLED * last or not leveller.still()):
+        while spent < round(lv.max_s * hz) and tol < tilted < STALLED * last:
             turned = leveller.turned
             follow = c.follow(leveller, lambda k: grip, chunk, hz, noise=noise)
             spent += chunk

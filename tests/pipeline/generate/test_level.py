@@ -108,6 +108,13 @@ def test_a_turn_is_bounded_and_needs_a_support(env):
     lv = Leveller(env, "drill", np.array([0.0, 0.0, 1.0]), [palm], {"right"}, 1.0, math.radians(2.0))
     lv(0)
     assert math.degrees(lv.turned) == pytest.approx(2.0)
+    # swinging: held, not turned (its tilt now says nothing of how it will rest)
+    swinging = Leveller(env, "drill", np.array([0.0, 0.0, 1.0]), [palm], {"right"}, 1.0, math.radians(20.0))
+    env.data.qvel[env.scene.entities["drill"].free_dof_adr + 3] = 1.0
+    mujoco.mj_forward(env.model, env.data)
+    assert not swinging.still()
+    assert np.allclose(swinging(0)[0].pos, palm.pos) and swinging.turned == 0.0
+    env.data.qvel[:] = 0.0
     _pose(env, np.eye(3), edge)
     env.data.qpos[env.scene.entities["drill"].free_qpos_adr + 2] += 0.2  # lifted off the table
     mujoco.mj_forward(env.model, env.data)

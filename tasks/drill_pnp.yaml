@@ -123,6 +123,9 @@ demo:
     - {label: grasp, grasp: {right: 1.0}}
     # Up 12 cm and 8 cm back: the battery clears the table by ~7 cm, close to the body.
     - {label: lift, move: {palms: {right_palm: [-0.08, 0.0, 0.12]}}}
+    # The pelvis settles from the lift before the walk: set off while still slowing, the pick's
+    # end was annotated 10 frames before the walk's command (tolerance 3).
+    - {label: settle, hold: 0.3}
     # World ~(-0.14, 0.70), facing +y: 0.15 m before the target table's edge (y 0.85) with the
     # drill hanging ~0.25 m ahead of the pelvis and 0.14 m to its right, over the top.
     - {label: carry, walk_to: {object: table_target, pos: [0.50, -0.14], yaw_deg: 180.0}}

@@ -39,8 +39,8 @@ class StanceTolerance:
 @dataclass
 class LevelRelease:
     """Before a release inside a replayed motion, the one held object that touches something
-    besides the robot is levelled to the tilt it came to rest at in the source after that
-    release: each step the grasping palms turn about its support contacts by ``gain`` x the
+    besides the robot and is at rest is levelled to the tilt it came to rest at in the source
+    after that release: each step the grasping palms turn about its support contacts by ``gain`` x the
     measured tilt (at most ``max_angle_deg`` in all), checked every ``check_s`` until within
     ``tolerance_deg``, for at most ``max_s`` or until a check finds no progress.
     ``max_s=0``: released as replayed."""

@@ -1,5 +1,5 @@
 """Levelling a held object before its release: the grasping palms turn it about its support
-contacts until its tilt is the source's at the release.
+contacts until it has the tilt the source's came to rest at after that release.
 
 A replayed place is open loop: another grip on the object (another point of the drill's motor
 under the fingertip), the arm's tracking error under the load and the stance's error all set
@@ -20,8 +20,8 @@ from pipeline.sim.env import SimEnv
 
 UP = np.array([0.0, 0.0, 1.0])
 # A levelling stops when a check finds the tilt above this share of the last check's: what
-# stands flat on the table cannot turn further (the source's object may rest a degree or two
-# off its own), and turning on would only wind the palm out of reach.
+# stands flat cannot turn further (its rest here may be a degree off the source's), and turning
+# on would only wind the palm out of reach (measured: 20 deg, an IK miss of 5 cm).
 STALLED = 0.9
 # The object is levelled only while it is this still (rad/s): a swinging object's tilt says
 # nothing of how it will rest, and turning the palms after a swing only pumps it.
@@ -81,8 +81,8 @@ def support_points(env: SimEnv, obj: str) -> list[np.ndarray]:
 class Leveller:
     """The palm targets of one levelling, one call per step: ``hold`` (the replay's targets
     before the release) turned step by step by ``gain`` x the measured tilt of object ``obj``
-    (``up_in_body``: the world vertical in its frame in the source, at rest after the release) about the
-    centroid of its support contacts, ``max_angle`` rad in all. Only the palms of ``sides``
+    (``up_in_body``: the world vertical in its frame in the source, at rest after the
+    release) about the centroid of its support contacts, ``max_angle`` rad in all. Only the palms of ``sides``
     (those holding it) turn; ``apply`` moves later targets (the release, the retreat) alike."""
 
     def __init__(self, env: SimEnv, obj: str, up_in_body: np.ndarray, hold: list[PalmTarget],

@@ -356,7 +356,7 @@ class TrialRunner:
         sides = {side for side, g in zip(("left", "right"), c.action.grasp, strict=True) if g > 0}
         grip = c.action.grasp.copy()
         leveller = Leveller(env, held[0], up, hold, sides, lv.gain, math.radians(lv.max_angle_deg))
-        if not leveller.still():  # still coming down or swinging: held on, the palm drives it on
+        if not leveller.still():  # still coming down or swinging: released as replayed
             return True
         hz = env.scene.sim_cfg.dataset_hz
         chunk, spent, tol = max(1, round(lv.check_s * hz)), 0, math.radians(lv.tolerance_deg)

@@ -153,9 +153,11 @@ class TrialRunner:
         t0 = env.time
         with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
             # No /tf while the trial runs: an accepted trial gets it when rendered (with its camera
-            # frames, pipeline/generate/dataset.py), a kept rejected one at its end.
+            # frames, pipeline/generate/dataset.py), a kept rejected one at its end. The streams are
+            # encoded once the verdict is in, and not at all for a rejected trial that is not kept
+            # (the runner deletes its file).
             rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data),
-                               transforms=False)  # fmt: skip
+                               transforms=False, defer=True)  # fmt: skip
             c.on_tick[:] = [rec]
             rec(env)
             try:
@@ -166,6 +168,8 @@ class TrialRunner:
                 # never finish. stats.json counts these under "error".
                 result.accepted, result.reason = False, "error"
                 result.detail = f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
+            if result.accepted or self.gen.keep_rejected:
+                rec.flush()
             if not result.accepted and self.gen.keep_rejected:
                 rec.write_transforms()
             result.sim_s = env.time - t0

@@ -51,9 +51,13 @@ class StateRecorder:
             ``write_transforms`` adds it later (or never): body poses follow from qpos by
             forward kinematics, so an episode that may be discarded (a generation trial) skips
             their encoding, a fifth of the recording's cost.
+        defer: keep every sample and encode them at ``flush`` (or never, for an episode that
+            is discarded). Encoded between control ticks, the samples cost 5 % of a generation
+            trial's wall time (box_lift_floor); encoded in one loop at the end, a fraction of
+            that. The file is the same but for the order of messages of different topics.
     """
 
-    def __init__(self, writer: EpisodeWriter, env: SimEnv, transforms: bool = True):
+    def __init__(self, writer: EpisodeWriter, env: SimEnv, transforms: bool = True, defer: bool = False):
         m = env.model
         self.w, self.env = writer, env
         self.qpos_names = qpos_names(m)
@@ -61,23 +65,45 @@ class StateRecorder:
         self.ctrl_names = _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu, "act")
         self.body_ids = list(range(1, m.nbody))
         self.body_names = [m.body(i).name for i in self.body_ids]
-        self.transforms = transforms
+        self.transforms, self.defer = transforms, defer
         self._states: list[tuple[float, np.ndarray]] = []
+        self._pending: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
+        self._pending_actions: list[tuple[float, np.ndarray]] = []
         self._recorded = self._acted = False
 
     def record_state(self) -> None:
         d, t = self.env.data, self.env.time
-        # the column names go with a stream's first sample only (the writer compares them with
-        # the first's at every sample that has them)
-        first = not self._recorded
-        self.w.add_stream_sample(QPOS, t, d.qpos, names=self.qpos_names if first else None)
-        self.w.add_stream_sample(QVEL, t, d.qvel, names=self.qvel_names if first else None)
-        self.w.add_stream_sample(CTRL, t, d.ctrl, names=self.ctrl_names if first else None)
-        self._recorded = True
+        if self.defer:
+            qpos = d.qpos.copy()
+            self._pending.append((t, qpos, d.qvel.copy(), d.ctrl.copy()))
+            if not self.transforms:
+                self._states.append((t, qpos))
+            else:
+                self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
+            return
+        self._write_state(t, d.qpos, d.qvel, d.ctrl)
         if self.transforms:
             self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
         else:
             self._states.append((t, d.qpos.copy()))
+
+    def _write_state(self, t: float, qpos, qvel, ctrl) -> None:
+        # the column names go with a stream's first sample only (the writer compares them with
+        # the first's at every sample that has them)
+        first = not self._recorded
+        self.w.add_stream_sample(QPOS, t, qpos, names=self.qpos_names if first else None)
+        self.w.add_stream_sample(QVEL, t, qvel, names=self.qvel_names if first else None)
+        self.w.add_stream_sample(CTRL, t, ctrl, names=self.ctrl_names if first else None)
+        self._recorded = True
+
+    def flush(self) -> None:
+        """Encodes the samples kept by ``defer`` (a no-op without it)."""
+        for sample in self._pending:
+            self._write_state(*sample)
+        for t, action in self._pending_actions:
+            self._write_action(t, action)
+        self._pending.clear()
+        self._pending_actions.clear()
 
     def write_transforms(self) -> None:
         """Adds ``/tf`` for the states recorded without it (forward kinematics of their qpos)."""
@@ -88,7 +114,13 @@ class StateRecorder:
             self._states.clear()
 
     def record_action(self, action: np.ndarray) -> None:
-        self.w.add_stream_sample(ACTION, self.env.time, action, names=None if self._acted else ACTION_NAMES)
+        if self.defer:
+            self._pending_actions.append((self.env.time, np.array(action, dtype=np.float64)))
+        else:
+            self._write_action(self.env.time, action)
+
+    def _write_action(self, t: float, action: np.ndarray) -> None:
+        self.w.add_stream_sample(ACTION, t, action, names=None if self._acted else ACTION_NAMES)
         self._acted = True
 
 
@@ -100,11 +132,12 @@ class RateRecorder:
         env: the environment.
         action: returns the current hybrid action vector.
         on_state: called with the env at every recorded state (e.g. a success evaluator).
-        transforms: see ``StateRecorder``.
+        transforms, defer: see ``StateRecorder``.
     """
 
-    def __init__(self, writer: EpisodeWriter, env: SimEnv, action, on_state=None, transforms: bool = True):
-        self.rec = StateRecorder(writer, env, transforms)
+    def __init__(self, writer: EpisodeWriter, env: SimEnv, action, on_state=None, transforms: bool = True,
+                 defer: bool = False):  # fmt: skip
+        self.rec = StateRecorder(writer, env, transforms, defer)
         self.env, self.action, self.on_state = env, action, on_state
         sim = env.scene.sim_cfg
         self.state_dt, self.action_dt = 1.0 / sim.state_hz, 1.0 / sim.dataset_hz
@@ -114,6 +147,10 @@ class RateRecorder:
     def write_transforms(self) -> None:
         """See ``StateRecorder.write_transforms``."""
         self.rec.write_transforms()
+
+    def flush(self) -> None:
+        """See ``StateRecorder.flush``."""
+        self.rec.flush()
 
     def __call__(self, env: SimEnv) -> None:
         t = env.data.time + 1e-9  # called every control tick: one read of the time

@@ -33,6 +33,7 @@ from pipeline.control.collision.selfcheck import SelfPairs
 from pipeline.control.collision.worldcheck import WorldCheck
 
 CHUNK = 4096  # configurations per block (bounds the (B, spheres, 3) temporaries)
+SMALL_BATCH = 8  # at most this many configurations: sphere centres in one einsum (see sphere_centres)
 
 
 class CollisionChecker:
@@ -59,6 +60,7 @@ class CollisionChecker:
             idx = np.flatnonzero(self.sphere_slot == k)
             assert idx[-1] - idx[0] + 1 == len(idx), "spheres of a body must be contiguous"
             self._by_slot.append((k, slice(int(idx[0]), int(idx[-1]) + 1)))
+        self._local = rs.centres.astype(np.float32)
         self._names = [model.geom(g).name for g in range(model.ngeom)] + [
             model.body(b).name for b in range(model.nbody)
         ]
@@ -196,8 +198,13 @@ class CollisionChecker:
         """World centres (B, S, 3) of the robot spheres (float32)."""
         pos, rot = self.fk.forward(qpos)
         pos, rot = pos.astype(np.float32), rot.astype(np.float32)
+        local = self._local
+        if len(qpos) <= SMALL_BATCH:
+            # every sphere at once: a loop over the bodies costs ~20 numpy calls per solution,
+            # most of a tracked step's check (one solution per control step)
+            s = self.sphere_slot
+            return pos[:, s] + np.einsum("bsij,sj->bsi", rot[:, s], local)
         out = np.empty((len(qpos), len(self.spheres.robot), 3), dtype=np.float32)
-        local = self.spheres.robot.centres.astype(np.float32)
         for k, sl in self._by_slot:  # a body's spheres are contiguous (MuJoCo orders geoms by body)
             out[:, sl] = pos[:, k, None, :] + local[sl] @ rot[:, k].transpose(0, 2, 1)
         return out

@@ -17,6 +17,7 @@ import numpy as np
 
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.sim.env import SimEnv
+from pipeline.sim.ids import id_mask
 
 UP = np.array([0.0, 0.0, 1.0])
 # A levelling stops when a check finds the tilt above this share of the last check's: what
@@ -66,10 +67,8 @@ def support_points(env: SimEnv, obj: str) -> list[np.ndarray]:
     """World positions of object ``obj``'s contacts with anything but the robot and itself
     (what it stands on)."""
     m, d = env.model, env.data
-    mine = np.zeros(m.nbody, bool)
-    mine[env.scene.entities[obj].subtree_body_ids] = True
-    robot = np.zeros(m.nbody, bool)
-    robot[env.scene.robot.body_ids] = True
+    mine = id_mask(m.nbody, env.scene.entities[obj].subtree_body_ids)
+    robot = id_mask(m.nbody, env.scene.robot.body_ids)
     out = []
     for c in d.contact[: d.ncon]:
         b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
+from pipeline.sim.ids import pair_mask
 from pipeline.task import predicates as P
 
 KIND = mujoco.mjtObj
@@ -61,20 +63,24 @@ def _under(m, body: int, root: int) -> bool:
     return False
 
 
+def _norm(v: np.ndarray) -> float:
+    # np.linalg.norm's own formula for a real vector (sqrt of the dot product), without its
+    # dispatch: the terms run at every recorded state of every trial
+    return math.sqrt(float(v @ v))
+
+
 def _in_range(v: float, lo, hi) -> bool:
     return (lo is None or v >= lo) and (hi is None or v <= hi)
 
 
 def _contact_fn(ga: np.ndarray, gb: np.ndarray, ngeom: int):
-    # boolean masks over geom ids: indexing is ~10x cheaper than np.isin at every sample
-    in_a, in_b = np.zeros(ngeom, bool), np.zeros(ngeom, bool)
-    in_a[np.asarray(ga, dtype=int)], in_b[np.asarray(gb, dtype=int)] = True, True
+    touching = pair_mask(ngeom, ga, gb)  # evaluated at every recorded state
 
     def fn(d, _init) -> bool:
         if d.ncon == 0:
             return False
         g = d.contact.geom[: d.ncon]
-        return bool(np.any((in_a[g[:, 0]] & in_b[g[:, 1]]) | (in_a[g[:, 1]] & in_b[g[:, 0]])))
+        return bool(touching[g[:, 0], g[:, 1]].any())
 
     return fn
 
@@ -109,7 +115,7 @@ def _compile(node: P.Node, names: _Names):
         b, sites = names.body(t.body), names.palm_sites
 
         def dists(d):
-            return [np.linalg.norm(d.site_xpos[s] - d.xpos[b]) for s in sites]
+            return [_norm(d.site_xpos[s] - d.xpos[b]) for s in sites]
 
         if isinstance(t, P.NearHand):
             return lambda d, i: min(dists(d)) <= t.max_dist
@@ -119,14 +125,15 @@ def _compile(node: P.Node, names: _Names):
         return lambda d, i: _in_range(d.qpos[adr], t.min, t.max)
     if isinstance(t, P.PlanarDistance):
         pa, pb = names.point(t.a), names.point(t.b)
-        return lambda d, i: np.linalg.norm(pa(d)[:2] - pb(d)[:2]) <= t.max
+        return lambda d, i: _norm(np.subtract(pa(d)[:2], pb(d)[:2])) <= t.max
     if isinstance(t, P.Static):
         b = names.body(t.body)
 
+        vel = np.zeros(6)  # one buffer: this runs at every recorded state
+
         def static(d, i) -> bool:
-            vel = np.zeros(6)
             mujoco.mj_objectVelocity(m, d, KIND.mjOBJ_BODY, b, vel, 0)
-            return np.linalg.norm(vel[3:]) <= t.max_lin and np.linalg.norm(vel[:3]) <= t.max_ang
+            return _norm(vel[3:]) <= t.max_lin and _norm(vel[:3]) <= t.max_ang
 
         return static
     raise AssertionError(f"unhandled predicate term {node.op}")

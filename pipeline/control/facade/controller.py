@@ -19,6 +19,7 @@ from pipeline.control.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
 from pipeline.control.ik.solver import IKResult, PalmTarget, WholeBodyIK
 from pipeline.control.locomotion import LocomotionController
 from pipeline.sim.env import SimEnv
+from pipeline.sim.ids import id_mask
 from pipeline.sim.spatial import quat_yaw
 
 DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
@@ -68,11 +69,11 @@ class WholeBodyController:
             b for e in self.scene.entities.values() if e.free_qpos_adr is not None for b in e.subtree_body_ids
         }
         nb = self.scene.model.nbody
-        self._robot_mask = _mask(nb, self.scene.robot.body_ids.tolist())
-        self._entity_mask = _mask(nb, self._entity_bodies)
-        self._object_mask = _mask(nb, self._object_bodies)
-        self._contact_ok_mask = _mask(nb, self._contact_ok)
-        self._carry_ok_mask = _mask(nb, self._carry_ok)
+        self._robot_mask = id_mask(nb, self.scene.robot.body_ids.tolist())
+        self._entity_mask = id_mask(nb, self._entity_bodies)
+        self._object_mask = id_mask(nb, self._object_bodies)
+        self._contact_ok_mask = id_mask(nb, self._contact_ok)
+        self._carry_ok_mask = id_mask(nb, self._carry_ok)
         self.checker = checker
         self._floating = {s.name: s.floating_base for s in cfg.control.ik.joint_sets}
         if checker is not None:
@@ -426,12 +427,6 @@ class WholeBodyController:
             self.action.command[3] = h0 + s * (h1 - h0)
 
         return self._run(duration + settle_s, update=update)
-
-
-def _mask(n: int, ids) -> np.ndarray:
-    out = np.zeros(n, bool)
-    out[np.asarray(sorted(int(i) for i in ids if int(i) >= 0), dtype=int)] = True
-    return out
 
 
 def _side(site: str) -> str:

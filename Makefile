@@ -17,10 +17,12 @@ setup: system deps model
 system:
 	@bash scripts/setup_system.sh
 
+# --no-cache-dir: the locked torch and its CUDA libraries are ~6 GB; a wheel cache beside the
+# venv doubles what the install needs on disk.
 $(STAMP): requirements.lock
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -r requirements.lock
+	$(PY) -m pip install -q --no-cache-dir --upgrade pip
+	$(PY) -m pip install -q --no-cache-dir -r requirements.lock
 	@touch $(STAMP)
 
 deps: $(STAMP)

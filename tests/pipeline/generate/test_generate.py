@@ -17,21 +17,16 @@ import pytest
 from pipeline.artifacts.mcap_episode import read_episode
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.generate.run import load_results, prepare_trials_dir, run_trials, trial_mcap
-from stages import annotate_skills, generate_demos, source_demo
+from stages import generate_demos
 from tests.conftest import copy_project, load_config, run_in
 
 TASK = "push_button"
 
 
 @pytest.fixture(scope="module")
-def annotated(tmp_path_factory):
+def annotated(annotated_root):
     """A scratch artifacts root with push_button's source demo and its annotation."""
-    root = tmp_path_factory.mktemp("artifacts")
-    cfg = load_config(f"task={TASK}", "profile=smoke")
-    paths = ArtifactPaths(root, TASK)
-    source_demo.run(cfg, paths)
-    annotate_skills.run(cfg, paths)
-    return root
+    return annotated_root(TASK)
 
 
 def _run(annotated, tmp_path, *overrides, trials=3):

@@ -10,7 +10,7 @@ from pipeline.artifacts.episode import Stream
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.generate.adapt import SkillPlan
 from pipeline.generate.source import SOURCE_SPEED_FLOOR, SourceReplay
-from stages import annotate_skills, generate_demos, source_demo
+from stages import generate_demos
 from tests.conftest import load_config
 
 DEFAULT_CAPS = [0.3, 0.15, 0.5]
@@ -51,12 +51,9 @@ TASK = "push_shelf_forward"
 
 
 @pytest.fixture(scope="module")
-def push_runner(tmp_path_factory):
-    root = tmp_path_factory.mktemp("artifacts")
+def push_runner(annotated_root, tmp_path_factory):
     cfg = load_config(f"task={TASK}", "profile=smoke")
-    paths = ArtifactPaths(root, TASK)
-    source_demo.run(cfg, paths)
-    annotate_skills.run(cfg, paths)
+    paths = ArtifactPaths(annotated_root(TASK), TASK)
     runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
     return runner, tmp_path_factory.mktemp("trials")
 

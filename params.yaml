@@ -765,6 +765,8 @@ train_dit:
     sampler: ddim
     ddim_steps: 20
     output_hz: 250
+    init: noise
+    init_strength: 0.5
   train:
     steps: 3000
     batch_size: 32

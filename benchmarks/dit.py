@@ -38,6 +38,7 @@ from pipeline.hoi.generator import HoiGenerator, query_from_keys  # noqa: E402
 from pipeline.hoi.interpolation import interpolate  # noqa: E402
 from pipeline.hoi.keyactions import extract_key_actions, reconstruct, report  # noqa: E402
 from pipeline.hoi.kinematics import Kinematics  # noqa: E402
+from pipeline.hoi.retrieval import retrieved_keys  # noqa: E402
 from pipeline.hoi.text import make_text_encoder  # noqa: E402
 from pipeline.hoi.training import train  # noqa: E402
 from pipeline.metrics.motion import mpjpe_mm, time_aligned  # noqa: E402
@@ -69,11 +70,16 @@ def _model(tc, corpus, keyactions, steps: int, seed: int, window=None):
 def _generate(gen, tc, corpus, keyactions, seed: int) -> dict:
     wall, motion_s, errors = 0.0, 0.0, []
     for name, td in corpus.items():
+        # What retrieval-initialised sampling retrieves from (the stage's training keys).
+        train_keys = (
+            [key_sequence(s, keyactions, tc.window.keys) for s in td.train] if tc.sampling.init == "retrieval" else []
+        )
         for j, (gt, meta) in enumerate(zip(td.held_out, td.held_out_meta, strict=True)):
             gt_keys = key_sequence(gt, keyactions, tc.window.keys)
             q = query_from_keys(gt_keys, name, td.prompts[0], tc.window.waypoint_every)
             t0 = time.perf_counter()
-            _, dense = gen.generate_dense(q, tc.sampling, seed + j, tc.keyactions.contact_mode)
+            init = retrieved_keys(train_keys, q) if train_keys else None
+            _, dense = gen.generate_dense(q, tc.sampling, seed + j, tc.keyactions.contact_mode, init)
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]
             kin = Kinematics(td.scene, meta.extra.get("layout"), td.bodies.object_body)

@@ -35,9 +35,10 @@ from pipeline.hoi.evaluate import (
     nearest_neighbour,
     physical_metrics,
 )
-from pipeline.hoi.generator import HoiGenerator, query_from_keys
+from pipeline.hoi.generator import HoiGenerator, check_sampling, query_from_keys
 from pipeline.hoi.keyactions import extract_key_actions, report
 from pipeline.hoi.kinematics import Kinematics, write_kinematic_episode
+from pipeline.hoi.retrieval import retrieved_keys
 from pipeline.hoi.sources import train_sources
 from pipeline.hoi.text import make_text_encoder
 from pipeline.hoi.training import fingerprint, train
@@ -52,11 +53,12 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     torch.manual_seed(cfg.seed)
     tc = cfg.train_dit
     out = ArtifactPaths(paths.root, tc.group).train_dit
+    check_sampling(tc.sampling)
     sources = train_sources(cfg.task.name, tc.source_stage, tc.extra_sources)
     corpus = load_corpus(paths.root, sources, tc.data, cfg.robot, cfg.sim)
-    samples, reports = [], {}
+    samples, reports, train_keys = [], {}, {}
     for name, td in corpus.items():
-        keys = [key_sequence(s, tc.keyactions, tc.window.keys) for s in td.train]
+        keys = train_keys[name] = [key_sequence(s, tc.keyactions, tc.window.keys) for s in td.train]
         samples += [x for k in keys for x in samples_of(k, name, tc.window)]
         reports[name] = [report(s, extract_key_actions(s, tc.keyactions), tc.keyactions).to_dict() for s in td.train]
     encoder = make_text_encoder(tc.text.encoder, tc.text.dim)
@@ -80,11 +82,12 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     train_info = {"steps": result.steps, "resumed_from": result.resumed_from, "windows": len(samples)}
     summary = {
         "train": {**train_info, "final_loss": final, "wall_s": result.wall_s},
+        "sampling": dataclasses.asdict(tc.sampling),
         "data": _data_summary(sources, corpus, data_fp),
         "tasks": {},
     }
     for name, td in corpus.items():
-        task_metrics = _evaluate_task(gen, td, tc, out, name)
+        task_metrics = _evaluate_task(gen, td, train_keys[name], tc, out, name)
         task_metrics["keyactions"] = _mean(reports[name])
         write_json_atomic(out.task_metrics(name), task_metrics)
         summary["tasks"][name] = {k: task_metrics[k] for k in ("model", "nearest_neighbour", "mean_trajectory")}
@@ -102,7 +105,10 @@ def _data_summary(sources, corpus, data_fp) -> dict:
     }
 
 
-def _evaluate_task(gen: HoiGenerator, td, tc, out, name: str) -> dict:
+def _evaluate_task(gen: HoiGenerator, td, train_keys, tc, out, name: str) -> dict:
+    """Model, both baselines and the ground truth's physical metrics on the held-out episodes
+    (``train_keys``: the task's training key sequences, what retrieval-initialised sampling
+    retrieves from)."""
     rows = {"model": [], "nearest_neighbour": [], "mean_trajectory": [], "ground_truth": []}
     wall, motion_s = 0.0, 0.0
     with atomic_path(out.samples(name)) as tmp:
@@ -114,7 +120,8 @@ def _evaluate_task(gen: HoiGenerator, td, tc, out, name: str) -> dict:
             gt_keys = key_sequence(gt, tc.keyactions, tc.window.keys)
             query = query_from_keys(gt_keys, name, td.prompts[j % len(td.prompts)], tc.window.waypoint_every)
             t0 = time.perf_counter()
-            _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode)
+            init = retrieved_keys(train_keys, query) if tc.sampling.init == "retrieval" else None
+            _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode, init)
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]
             slots = sorted(query.waypoints)

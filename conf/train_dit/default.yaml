@@ -46,6 +46,11 @@ sampling:
   sampler: ddim
   ddim_steps: 20
   output_hz: ${sim.control_hz}
+  # noise | retrieval: each window starts from noise, or from the training motion nearest to
+  # the query by its conditioning (initial state, waypoints, target; pipeline/hoi/retrieval.py)
+  # diffused to init_strength of the trajectory, then the sampler's remaining steps (SDEdit).
+  init: noise
+  init_strength: 0.5     # (0, 1], the fraction of the diffusion trajectory re-run (retrieval)
 train:
   steps: 3000
   batch_size: 32

@@ -1,7 +1,9 @@
 """DDPM over key-action tokens: noise schedule, x0-prediction L1 loss, and two samplers
 (ancestral DDPM over every step; deterministic DDIM over a subset) with in-filling: after every
 denoising step the masked channels of the x0 estimate are replaced by the condition, so the
-returned sample equals the condition wherever the mask is set."""
+returned sample equals the condition wherever the mask is set. Sampling starts from noise, or
+(SDEdit, Meng et al. 2022) from a given clean estimate diffused by the forward process to a
+fraction ``strength`` of the trajectory, and runs only the remaining steps."""
 
 from __future__ import annotations
 
@@ -56,16 +58,33 @@ class Diffusion:
         sampler: str = "ddim",
         ddim_steps: int = 20,
         generator: torch.Generator | None = None,
+        x_init: torch.Tensor | None = None,
+        strength: float = 1.0,
     ) -> torch.Tensor:
-        """A sample [B, K, C] given the masked-motion condition (normalized units)."""
+        """A sample [B, K, C] given the masked-motion condition (normalized units).
+
+        With ``x_init`` (a clean estimate, e.g. a retrieved motion) and ``strength`` in (0, 1):
+        the sampler's steps at or below ``strength * (steps - 1)`` are run, from ``x_init``
+        (its masked channels set to the condition) diffused to the first of them. At
+        ``strength`` 1 the start is pure noise whatever ``x_init`` is: the plain sampler,
+        draw for draw (SDEdit's t0 = T starts from the prior; under the cosine schedule the
+        forward process keeps x0 there only at sqrt(abar) = 5e-4).
+        """
         if sampler not in SAMPLERS:
             raise ValueError(f"sampler '{sampler}' is not one of {SAMPLERS}")
+        if not 0.0 < strength <= 1.0:
+            raise ValueError(f"sampling strength must be in (0, 1], got {strength}")
         x = torch.randn(cond.shape, generator=generator)
         if sampler == "ddpm":
             seq = list(range(self.steps - 1, -1, -1))
         else:
             count = max(1, min(ddim_steps, self.steps))
             seq = sorted({round(v) for v in torch.linspace(0, self.steps - 1, count).tolist()}, reverse=True)
+        if x_init is not None and strength < 1.0:
+            start = strength * (self.steps - 1)
+            seq = [n for n in seq if n <= start + 1e-9] or [seq[-1]]
+            clean = mask * cond + (1 - mask) * x_init
+            x = self.q_sample(clean, torch.full((x.shape[0],), seq[0], dtype=torch.long), x)
         x0 = x
         for i, n in enumerate(seq):
             nb = torch.full((x.shape[0],), n, dtype=torch.long)

@@ -1,7 +1,9 @@
 """Evaluation of generated HOI motion against ground truth (metrics from
 :mod:`pipeline.metrics`), and the two baselines of issue 6: nearest-neighbour retrieval by the
 conditioning (initial state, waypoints, target) re-anchored at the query's initial pelvis
-frame, and the mean time-normalised trajectory in the canonical frame."""
+frame (the retrieval itself in :mod:`pipeline.hoi.retrieval`, shared with the generator's
+retrieval-initialised sampling), and the mean time-normalised trajectory in the canonical
+frame."""
 
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ from pipeline.hoi.geometry import ObjectShape
 from pipeline.hoi.interpolation import interpolate
 from pipeline.hoi.kinematics import Kinematics
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical, to_global
+from pipeline.hoi.retrieval import conditioning, nearest_index, normalised
 from pipeline.metrics import conditions, contacts, motion, physical
 
 
@@ -84,38 +87,16 @@ def _retime(seq: HoiSequence, t: np.ndarray) -> HoiSequence:
     return out
 
 
-def _normalised(seq: HoiSequence, t: np.ndarray) -> np.ndarray:
-    """Times ``t`` of ``seq`` as fractions of its span."""
-    span = max(float(seq.t[-1] - seq.t[0]), 1e-9)
-    return (np.asarray(t, dtype=np.float64) - seq.t[0]) / span
-
-
-def conditioning(seq: HoiSequence, waypoint_u: np.ndarray) -> dict[str, np.ndarray]:
-    """What a query conditions on, in ``seq``'s canonical frame (its initial pelvis): the
-    initial state (pelvis, hand and foot points, object pose), the object x, y at the
-    normalised waypoint times ``waypoint_u``, and the final object position (the target)."""
-    c = to_canonical(seq, PlanarFrame.of_root(seq, 0))
-    u = _normalised(c, c.t)
-    initial = np.concatenate([c.root_pos[0], c.keypoints[0].ravel(), c.obj_pos[0], c.obj_rot[0]])
-    wps = np.stack([np.interp(waypoint_u, u, c.obj_pos[:, j]) for j in range(2)], axis=-1)
-    return {"initial": initial, "waypoints": wps, "target": c.obj_pos[-1]}
-
-
-def conditioning_distance(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> float:
-    """Sum over the three conditions of their RMS difference (metres; 6D rotation units)."""
-    return float(sum(np.sqrt(np.mean((a[k] - b[k]) ** 2)) if a[k].size else 0.0 for k in a))
-
-
 def nearest_neighbour(
     train: list[HoiSequence], query: HoiSequence, waypoint_t: np.ndarray | None = None
 ) -> HoiSequence:
-    """The training motion whose conditioning (:func:`conditioning`: initial state, object
-    waypoints at ``query``'s waypoint times ``waypoint_t`` taken as fractions of the span, final
-    object target; all canonical) is nearest to ``query``'s, re-anchored at the query's initial
-    pelvis frame and retimed to its span. Only the conditions of ``query`` are used."""
-    u = _normalised(query, np.zeros(0) if waypoint_t is None else waypoint_t)
-    q = conditioning(query, u)
-    best = min(train, key=lambda s: conditioning_distance(conditioning(s, u), q))
+    """The training motion whose conditioning (:func:`~pipeline.hoi.retrieval.conditioning`:
+    initial state, object waypoints at ``query``'s waypoint times ``waypoint_t`` taken as
+    fractions of the span, final object target; all canonical) is nearest to ``query``'s,
+    re-anchored at the query's initial pelvis frame and retimed to its span. Only the
+    conditions of ``query`` are used."""
+    u = normalised(query, np.zeros(0) if waypoint_t is None else waypoint_t)
+    best = train[nearest_index(train, conditioning(query, u), u)]
     canon = to_canonical(best, PlanarFrame.of_root(best, 0))
     return to_global(_retime(canon, query.t), PlanarFrame.of_root(query, 0))
 

@@ -18,7 +18,17 @@ from pipeline.hoi.dit.modeling_dit import DitDenoiser
 from pipeline.hoi.interpolation import interpolate, uniform_times
 from pipeline.hoi.masks import condition_mask
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
-from pipeline.hoi.windows import WindowConfig, from_tokens, tokens, window_plan
+from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
+
+INITS = ("noise", "retrieval")
+
+
+def check_sampling(sampling: SamplingConfig) -> None:
+    """Fail on a sampling init the generator does not know (before any data is loaded)."""
+    if sampling.init not in INITS:
+        raise ValueError(f"train_dit.sampling.init '{sampling.init}' is not one of {list(INITS)}")
+    if not 0.0 < sampling.init_strength <= 1.0:
+        raise ValueError(f"train_dit.sampling.init_strength must be in (0, 1], got {sampling.init_strength}")
 
 
 @dataclass
@@ -112,11 +122,25 @@ class HoiGenerator:
         )  # fmt: skip
 
     @torch.no_grad()
-    def generate_keys(self, query: HoiQuery, sampling: SamplingConfig, seed: int) -> HoiSequence:
-        """Autoregressive key actions: each window's prefix is the previous windows' output."""
+    def generate_keys(
+        self, query: HoiQuery, sampling: SamplingConfig, seed: int, init: HoiSequence | None = None
+    ) -> HoiSequence:
+        """Autoregressive key actions: each window's prefix is the previous windows' output.
+
+        With ``sampling.init: retrieval``, ``init`` (``query.n_keys`` global keys, e.g.
+        :func:`pipeline.hoi.retrieval.retrieved_keys`) starts every window: its keys of that
+        window in their own canonical frame, diffused to ``sampling.init_strength``.
+        """
+        check_sampling(sampling)
+        if sampling.init == "retrieval" and (init is None or len(init) != query.n_keys):
+            raise ValueError("train_dit.sampling.init 'retrieval' needs the retrieved keys of the query "
+                             f"({query.n_keys}), got {None if init is None else len(init)}")  # fmt: skip
+        init = init if sampling.init == "retrieval" else None
         self.model.eval()
         k, like = self.window.keys, self._like()
         n = max(query.n_keys, k)
+        if init is not None and len(init) < n:
+            init = pad_keys(init, n)
         ctx = self.contexts[query.task]
         text = torch.as_tensor(ctx.text[ctx.prompts.index(query.prompt)] if query.prompt in ctx.prompts
                                else ctx.text[0])[None]  # fmt: skip
@@ -141,7 +165,12 @@ class HoiGenerator:
                 cond[k - 1, xy : xy + 3] = _to_frame(np.asarray(query.target, dtype=np.float64), frame)
             c = torch.as_tensor(self.normalizer.norm(cond, query.task).astype(np.float32) * mask)[None]
             m = torch.as_tensor(mask)[None]
-            x = self.diffusion.sample(self.model, c, m, text, bps, sampling.sampler, sampling.ddim_steps, gen)
+            x_init = None
+            if init is not None:
+                x_init = window_tokens(init, w, k)[0]
+                x_init = torch.as_tensor(self.normalizer.norm(x_init, query.task).astype(np.float32))[None]
+            x = self.diffusion.sample(self.model, c, m, text, bps, sampling.sampler, sampling.ddim_steps, gen,
+                                      x_init, sampling.init_strength)  # fmt: skip
             x = self.normalizer.denorm(x[0].numpy().astype(np.float64), query.task)
             x[: w.prefix] = cond[: w.prefix]  # exact (denorm(norm(v)) rounds in float32)
             part = from_tokens(x, frame, times[w.start], like)
@@ -149,8 +178,11 @@ class HoiGenerator:
         out = HoiSequence.from_features(times, feats, like.joint_names, like.keypoint_names)
         return out.take(slice(0, query.n_keys)) if query.n_keys < n else out
 
-    def generate_dense(self, query: HoiQuery, sampling: SamplingConfig, seed: int, contact_mode: str):
-        """Key actions, then the dense motion at ``sampling.output_hz``: (keys, dense)."""
-        keys = self.generate_keys(query, sampling, seed)
+    def generate_dense(
+        self, query: HoiQuery, sampling: SamplingConfig, seed: int, contact_mode: str, init: HoiSequence | None = None
+    ):
+        """Key actions (``init`` as in :meth:`generate_keys`), then the dense motion at
+        ``sampling.output_hz``: (keys, dense)."""
+        keys = self.generate_keys(query, sampling, seed, init)
         t = keys.t[0] + uniform_times(keys.t[-1] - keys.t[0], sampling.output_hz)
         return keys, interpolate(keys, t, contact_mode)

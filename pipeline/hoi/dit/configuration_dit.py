@@ -30,6 +30,11 @@ class SamplingConfig:
     sampler: str = MISSING  # ddpm | ddim
     ddim_steps: int = MISSING
     output_hz: float = MISSING  # rate of the dense output motion (the control rate)
+    # noise | retrieval: start every window from noise, or from the training motion nearest
+    # to the query by its conditioning (pipeline.hoi.retrieval) diffused to init_strength of
+    # the trajectory (SDEdit); retrieval needs the training key sequences at sampling time.
+    init: str = MISSING
+    init_strength: float = MISSING  # (0, 1]: fraction of the diffusion trajectory re-run
 
 
 @dataclass

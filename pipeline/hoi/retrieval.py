@@ -1,0 +1,102 @@
+"""Retrieval by the conditioning: the training motion whose conditioning (initial state, object
+waypoints, final object target) is nearest to a query's. The nearest-neighbour baseline
+(:mod:`pipeline.hoi.evaluate`) retrieves dense motions with waypoints placed at fractions of
+the span; retrieval-initialised sampling (``train_dit.sampling.init: retrieval``) retrieves key
+sequences with waypoints placed at fractions of the key index, because a
+:class:`~pipeline.hoi.generator.HoiQuery` names its waypoints by key, not by time. Either way
+only the query's conditions are compared, never the rest of its motion."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from pipeline.hoi import rotation as rot
+from pipeline.hoi.interpolation import interpolate
+from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical, to_global
+
+if TYPE_CHECKING:
+    from pipeline.hoi.generator import HoiQuery
+
+
+def normalised(seq: HoiSequence, t: np.ndarray) -> np.ndarray:
+    """Times ``t`` of ``seq`` as fractions of its span."""
+    span = max(float(seq.t[-1] - seq.t[0]), 1e-9)
+    return (np.asarray(t, dtype=np.float64) - seq.t[0]) / span
+
+
+def _initial_state(c: HoiSequence) -> np.ndarray:
+    """Pelvis, hand and foot points and object pose of frame 0 of a canonical sequence."""
+    return np.concatenate([c.root_pos[0], c.keypoints[0].ravel(), c.obj_pos[0], c.obj_rot[0]])
+
+
+def conditioning(seq: HoiSequence, waypoint_u: np.ndarray) -> dict[str, np.ndarray]:
+    """What a query conditions on, in ``seq``'s canonical frame (its initial pelvis): the
+    initial state (pelvis, hand and foot points, object pose), the object x, y at the
+    normalised waypoint times ``waypoint_u``, and the final object position (the target)."""
+    c = to_canonical(seq, PlanarFrame.of_root(seq, 0))
+    u = normalised(c, c.t)
+    wps = np.stack([np.interp(waypoint_u, u, c.obj_pos[:, j]) for j in range(2)], axis=-1)
+    return {"initial": _initial_state(c), "waypoints": wps, "target": c.obj_pos[-1]}
+
+
+def conditioning_distance(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> float:
+    """Sum over the three conditions of their RMS difference (metres; 6D rotation units)."""
+    return float(sum(np.sqrt(np.mean((a[k] - b[k]) ** 2)) if a[k].size else 0.0 for k in a))
+
+
+def nearest_index(train: list[HoiSequence], query: dict[str, np.ndarray], waypoint_u: np.ndarray) -> int:
+    """Index of the training sequence whose :func:`conditioning` at ``waypoint_u`` is nearest
+    to ``query`` (the first of equals)."""
+    dist = [conditioning_distance(conditioning(s, waypoint_u), query) for s in train]
+    return int(np.argmin(dist))
+
+
+def _point_in(frame: PlanarFrame, p: np.ndarray) -> np.ndarray:
+    """A global point (x, y or x, y, z) in ``frame``."""
+    p3 = np.zeros(3)
+    p3[: len(p)] = p
+    return (rot.rot_z(-frame.yaw) @ (p3 - np.array([frame.x, frame.y, 0.0])))[: len(p)]
+
+
+def query_conditioning(query: HoiQuery) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """A query's waypoint positions as fractions of its key index, and its conditioning in
+    the canonical frame of its initial pelvis (the layout of :func:`conditioning`)."""
+    frame = PlanarFrame.of_root(query.initial, 0)
+    slots = sorted(query.waypoints)
+    u = np.asarray(slots, dtype=np.float64) / max(query.n_keys - 1, 1)
+    wps = np.array([_point_in(frame, np.asarray(query.waypoints[g], dtype=np.float64)) for g in slots])
+    cond = {
+        "initial": _initial_state(to_canonical(query.initial, frame)),
+        "waypoints": wps.reshape(-1, 2),
+        "target": _point_in(frame, np.asarray(query.target, dtype=np.float64)),
+    }
+    return u, cond
+
+
+def key_clock(keys: HoiSequence) -> HoiSequence:
+    """``keys`` with its key index as time: :func:`conditioning` then reads fractions of the
+    key index, the progress a query's waypoints are given in."""
+    return replace(keys, t=np.arange(len(keys), dtype=np.float64))
+
+
+def resample_keys(keys: HoiSequence, n: int) -> HoiSequence:
+    """``n`` keys at evenly spaced fractional key indices of ``keys`` (the same keys for
+    ``n == len(keys)``): each key's time interpolated over the index, the motion at that time."""
+    if n == len(keys):
+        return keys
+    idx = np.linspace(0.0, len(keys) - 1, n)
+    return interpolate(keys, np.interp(idx, np.arange(len(keys)), keys.t))
+
+
+def retrieved_keys(train_keys: list[HoiSequence], query: HoiQuery) -> HoiSequence:
+    """The training key sequence nearest to ``query`` by its conditioning (key-index waypoint
+    positions), with ``query.n_keys`` keys, re-anchored at the query's initial pelvis frame
+    and starting at its initial time; its own timing is kept (the query gives none)."""
+    u, cond = query_conditioning(query)
+    source = train_keys[nearest_index([key_clock(k) for k in train_keys], cond, u)]
+    canon = resample_keys(to_canonical(source, PlanarFrame.of_root(source, 0)), query.n_keys)
+    canon = replace(canon, t=canon.t - canon.t[0] + float(query.initial.t[0]))
+    return to_global(canon, PlanarFrame.of_root(query.initial, 0))

@@ -765,8 +765,10 @@ train_dit:
     sampler: ddim
     ddim_steps: 20
     output_hz: 250
-    init: noise
-    init_strength: 0.5
+    init: retrieval
+    init_strength: 0.3
+    init_timing: matched
+    retrieval_key_count_weight: 0.2
   train:
     steps: 3000
     batch_size: 32

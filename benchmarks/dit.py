@@ -78,7 +78,7 @@ def _generate(gen, tc, corpus, keyactions, seed: int) -> dict:
             gt_keys = key_sequence(gt, keyactions, tc.window.keys)
             q = query_from_keys(gt_keys, name, td.prompts[0], tc.window.waypoint_every)
             t0 = time.perf_counter()
-            init = retrieved_keys(train_keys, q) if train_keys else None
+            init = retrieved_keys(train_keys, q, tc.sampling.retrieval_key_count_weight) if train_keys else None
             _, dense = gen.generate_dense(q, tc.sampling, seed + j, tc.keyactions.contact_mode, init)
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]

@@ -120,7 +120,9 @@ def _evaluate_task(gen: HoiGenerator, td, train_keys, tc, out, name: str) -> dic
             gt_keys = key_sequence(gt, tc.keyactions, tc.window.keys)
             query = query_from_keys(gt_keys, name, td.prompts[j % len(td.prompts)], tc.window.waypoint_every)
             t0 = time.perf_counter()
-            init = retrieved_keys(train_keys, query) if tc.sampling.init == "retrieval" else None
+            init = None
+            if tc.sampling.init == "retrieval":
+                init = retrieved_keys(train_keys, query, tc.sampling.retrieval_key_count_weight)
             _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode, init)
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]

@@ -49,8 +49,21 @@ sampling:
   # noise | retrieval: each window starts from noise, or from the training motion nearest to
   # the query by its conditioning (initial state, waypoints, target; pipeline/hoi/retrieval.py)
   # diffused to init_strength of the trajectory, then the sampler's remaining steps (SDEdit).
-  init: noise
-  init_strength: 0.5     # (0, 1], the fraction of the diffusion trajectory re-run (retrieval)
+  # retrieval is the default: four tasks, 9000 steps, held-out MPJPE 14.8 / 15.3 / 52.4 / 37.2 mm
+  # (box_lift / push_button / drill_lift / pick_drill_from_holder) against noise 21.9 / 24.5 /
+  # 64.0 / 53.7 and nearest-neighbour retrieval 18.4 / 30.1 / 57.3 / 42.4 (docs/hoi.md).
+  init: retrieval
+  # (0, 1], the fraction of the diffusion trajectory re-run: 0.3, 0.5, 0.7 within 1 mm of each
+  # other; 0.3 slides the feet least and runs 6 of the 20 DDIM steps
+  init_strength: 0.3
+  # model | retrieval | matched: who sets the key times (tau). The denoiser's are its weakest
+  # channel (one denoising call on a clean retrieved motion: box_lift 18.8 -> 21.7 mm, 16.3 with
+  # its times kept); a retrieved sequence with another key count is resampled over its key
+  # index, so its times are kept only when the counts match (matched).
+  init_timing: matched
+  # Retrieval distance: + this x |key-count difference| / query key count (the query's length;
+  # 0: the nearest-neighbour baseline's distance). 0.2: pick_drill_from_holder 42.2 -> 37.2 mm.
+  retrieval_key_count_weight: 0.2
 train:
   steps: 3000
   batch_size: 32

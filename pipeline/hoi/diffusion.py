@@ -60,6 +60,7 @@ class Diffusion:
         generator: torch.Generator | None = None,
         x_init: torch.Tensor | None = None,
         strength: float = 1.0,
+        hold: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """A sample [B, K, C] given the masked-motion condition (normalized units).
 
@@ -69,6 +70,10 @@ class Diffusion:
         ``strength`` 1 the start is pure noise whatever ``x_init`` is: the plain sampler,
         draw for draw (SDEdit's t0 = T starts from the prior; under the cosine schedule the
         forward process keeps x0 there only at sqrt(abar) = 5e-4).
+
+        ``hold`` (0/1, the shape of ``x_init``): channels of every x0 estimate replaced by
+        ``x_init``'s, as the condition is, but not shown to the model as condition (its mask
+        input stays what training showed it), so the sample keeps them exactly.
         """
         if sampler not in SAMPLERS:
             raise ValueError(f"sampler '{sampler}' is not one of {SAMPLERS}")
@@ -85,10 +90,14 @@ class Diffusion:
             seq = [n for n in seq if n <= start + 1e-9] or [seq[-1]]
             clean = mask * cond + (1 - mask) * x_init
             x = self.q_sample(clean, torch.full((x.shape[0],), seq[0], dtype=torch.long), x)
+        if hold is not None and x_init is None:
+            raise ValueError("sampling: hold needs x_init, the values it holds")
         x0 = x
         for i, n in enumerate(seq):
             nb = torch.full((x.shape[0],), n, dtype=torch.long)
             x0 = model(x, nb, cond, mask, text, bps)
+            if hold is not None:
+                x0 = hold * x_init + (1 - hold) * x0
             x0 = mask * cond + (1 - mask) * x0
             prev = seq[i + 1] if i + 1 < len(seq) else -1
             if prev < 0:

@@ -18,15 +18,19 @@ from pipeline.hoi.dit.modeling_dit import DitDenoiser
 from pipeline.hoi.interpolation import interpolate, uniform_times
 from pipeline.hoi.masks import condition_mask
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
+from pipeline.hoi.retrieval import RetrievedInit
 from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
 
 INITS = ("noise", "retrieval")
+INIT_TIMINGS = ("model", "retrieval", "matched")
 
 
 def check_sampling(sampling: SamplingConfig) -> None:
     """Fail on a sampling init the generator does not know (before any data is loaded)."""
     if sampling.init not in INITS:
         raise ValueError(f"train_dit.sampling.init '{sampling.init}' is not one of {list(INITS)}")
+    if sampling.init_timing not in INIT_TIMINGS:
+        raise ValueError(f"train_dit.sampling.init_timing '{sampling.init_timing}' is not one of {list(INIT_TIMINGS)}")
     if not 0.0 < sampling.init_strength <= 1.0:
         raise ValueError(f"train_dit.sampling.init_strength must be in (0, 1], got {sampling.init_strength}")
 
@@ -123,24 +127,29 @@ class HoiGenerator:
 
     @torch.no_grad()
     def generate_keys(
-        self, query: HoiQuery, sampling: SamplingConfig, seed: int, init: HoiSequence | None = None
+        self, query: HoiQuery, sampling: SamplingConfig, seed: int, init: RetrievedInit | None = None
     ) -> HoiSequence:
         """Autoregressive key actions: each window's prefix is the previous windows' output.
 
-        With ``sampling.init: retrieval``, ``init`` (``query.n_keys`` global keys, e.g.
-        :func:`pipeline.hoi.retrieval.retrieved_keys`) starts every window: its keys of that
-        window in their own canonical frame, diffused to ``sampling.init_strength``.
+        With ``sampling.init: retrieval``, ``init`` (:func:`pipeline.hoi.retrieval.retrieved_keys`)
+        starts every window: its keys of that window in their own canonical frame, diffused to
+        ``sampling.init_strength``; with ``sampling.init_timing`` ``retrieval`` (or ``matched``
+        and the retrieved sequence had the query's key count) its key times are kept.
         """
         check_sampling(sampling)
-        if sampling.init == "retrieval" and (init is None or len(init) != query.n_keys):
+        if sampling.init == "retrieval" and (init is None or len(init.keys) != query.n_keys):
             raise ValueError("train_dit.sampling.init 'retrieval' needs the retrieved keys of the query "
-                             f"({query.n_keys}), got {None if init is None else len(init)}")  # fmt: skip
-        init = init if sampling.init == "retrieval" else None
+                             f"({query.n_keys}), got {None if init is None else len(init.keys)}")  # fmt: skip
+        init_keys = init.keys if sampling.init == "retrieval" else None
+        keep_times = init_keys is not None and (
+            sampling.init_timing == "retrieval"
+            or (sampling.init_timing == "matched" and init.source_keys == query.n_keys)
+        )
         self.model.eval()
         k, like = self.window.keys, self._like()
         n = max(query.n_keys, k)
-        if init is not None and len(init) < n:
-            init = pad_keys(init, n)
+        if init_keys is not None and len(init_keys) < n:
+            init_keys = pad_keys(init_keys, n)
         ctx = self.contexts[query.task]
         text = torch.as_tensor(ctx.text[ctx.prompts.index(query.prompt)] if query.prompt in ctx.prompts
                                else ctx.text[0])[None]  # fmt: skip
@@ -165,12 +174,9 @@ class HoiGenerator:
                 cond[k - 1, xy : xy + 3] = _to_frame(np.asarray(query.target, dtype=np.float64), frame)
             c = torch.as_tensor(self.normalizer.norm(cond, query.task).astype(np.float32) * mask)[None]
             m = torch.as_tensor(mask)[None]
-            x_init = None
-            if init is not None:
-                x_init = window_tokens(init, w, k)[0]
-                x_init = torch.as_tensor(self.normalizer.norm(x_init, query.task).astype(np.float32))[None]
+            x_init, hold = self._window_init(init_keys, w, query.task, keep_times)
             x = self.diffusion.sample(self.model, c, m, text, bps, sampling.sampler, sampling.ddim_steps, gen,
-                                      x_init, sampling.init_strength)  # fmt: skip
+                                      x_init, sampling.init_strength, hold)  # fmt: skip
             x = self.normalizer.denorm(x[0].numpy().astype(np.float64), query.task)
             x[: w.prefix] = cond[: w.prefix]  # exact (denorm(norm(v)) rounds in float32)
             part = from_tokens(x, frame, times[w.start], like)
@@ -178,8 +184,22 @@ class HoiGenerator:
         out = HoiSequence.from_features(times, feats, like.joint_names, like.keypoint_names)
         return out.take(slice(0, query.n_keys)) if query.n_keys < n else out
 
+    def _window_init(self, init_keys: HoiSequence | None, w, task: str, keep_times: bool):
+        """Window ``w``'s start tokens from the retrieved keys (normalized, their own canonical
+        frame, as training cuts windows) and the channels held to them: tau with
+        ``keep_times``. (None, None) without retrieved keys."""
+        if init_keys is None:
+            return None, None
+        x = window_tokens(init_keys, w, self.window.keys)[0]
+        x_init = torch.as_tensor(self.normalizer.norm(x, task).astype(np.float32))[None]
+        if not keep_times:
+            return x_init, None
+        hold = torch.zeros_like(x_init)
+        hold[..., 0] = 1.0  # tau: the key times of the retrieved motion
+        return x_init, hold
+
     def generate_dense(
-        self, query: HoiQuery, sampling: SamplingConfig, seed: int, contact_mode: str, init: HoiSequence | None = None
+        self, query: HoiQuery, sampling: SamplingConfig, seed: int, contact_mode: str, init: RetrievedInit | None = None
     ):
         """Key actions (``init`` as in :meth:`generate_keys`), then the dense motion at
         ``sampling.output_hz``: (keys, dense)."""

@@ -8,7 +8,7 @@ only the query's conditions are compared, never the rest of its motion."""
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -91,12 +91,27 @@ def resample_keys(keys: HoiSequence, n: int) -> HoiSequence:
     return interpolate(keys, np.interp(idx, np.arange(len(keys)), keys.t))
 
 
-def retrieved_keys(train_keys: list[HoiSequence], query: HoiQuery) -> HoiSequence:
+@dataclass
+class RetrievedInit:
+    """A retrieved motion as the start of sampling: ``keys`` (the query's key count, global),
+    and how many keys the training sequence had (equal to the query's: keys map one to one)."""
+
+    keys: HoiSequence
+    source_keys: int
+
+
+def retrieved_keys(train_keys: list[HoiSequence], query: HoiQuery, key_count_weight: float = 0.0) -> RetrievedInit:
     """The training key sequence nearest to ``query`` by its conditioning (key-index waypoint
-    positions), with ``query.n_keys`` keys, re-anchored at the query's initial pelvis frame
-    and starting at its initial time; its own timing is kept (the query gives none)."""
+    positions) plus ``key_count_weight`` times the relative difference of the key counts,
+    with ``query.n_keys`` keys, re-anchored at the query's initial pelvis frame and starting at
+    its initial time; its own timing is kept (the query gives none). The key count is the
+    query's length (what the nearest-neighbour baseline's duration is to it): a sequence with
+    another count is resampled over its key index, so its keys no longer sit at the same
+    events of the motion as the query's, and its key times are a poorer guide."""
     u, cond = query_conditioning(query)
-    source = train_keys[nearest_index([key_clock(k) for k in train_keys], cond, u)]
+    dist = [conditioning_distance(conditioning(key_clock(k), u), cond)
+            + key_count_weight * abs(len(k) - query.n_keys) / max(query.n_keys, 1) for k in train_keys]  # fmt: skip
+    source = train_keys[int(np.argmin(dist))]
     canon = resample_keys(to_canonical(source, PlanarFrame.of_root(source, 0)), query.n_keys)
     canon = replace(canon, t=canon.t - canon.t[0] + float(query.initial.t[0]))
-    return to_global(canon, PlanarFrame.of_root(query.initial, 0))
+    return RetrievedInit(to_global(canon, PlanarFrame.of_root(query.initial, 0)), len(source))

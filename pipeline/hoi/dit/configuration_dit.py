@@ -35,6 +35,12 @@ class SamplingConfig:
     # the trajectory (SDEdit); retrieval needs the training key sequences at sampling time.
     init: str = MISSING
     init_strength: float = MISSING  # (0, 1]: fraction of the diffusion trajectory re-run
+    # With init retrieval: model (the denoiser predicts the key times, tau), retrieval (the
+    # retrieved motion's key times are kept: held in every x0 estimate like the condition) or
+    # matched (kept when the retrieved sequence has the query's key count, else the model's).
+    init_timing: str = MISSING
+    # Retrieval distance: conditioning distance + this x the relative key-count difference.
+    retrieval_key_count_weight: float = MISSING
 
 
 @dataclass

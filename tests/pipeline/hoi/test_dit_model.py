@@ -76,7 +76,7 @@ def test_masks_respected_in_samples_ddpm_and_ddim():
     gen, _, keys = tiny_generator(seqs)  # untrained: the in-filling alone must hold the condition
     query = query_from_keys(keys[0], "toy", "lift the box", gen.window.waypoint_every)
     for sampler in ("ddpm", "ddim"):
-        out = gen.generate_keys(query, SamplingConfig(sampler, 4, 50.0, "noise", 1.0), seed=0)
+        out = gen.generate_keys(query, SamplingConfig(sampler, 4, 50.0, "noise", 1.0, "model", 0.0), seed=0)
         assert len(out) == len(keys[0])
         np.testing.assert_allclose(out.features()[0], keys[0].features()[0], atol=1e-5)
         for g, xy in query.waypoints.items():

@@ -34,11 +34,22 @@ def test_retrieval_picks_by_conditioning_re_anchors_and_keeps_the_key_count():
     _, _, train = tiny_generator([piecewise_linear([10, 25, 40], n=81, seed=s) for s in range(4)])
     truth = _moved(train[2], PlanarFrame(3.0, -1.0, 0.7))
     query = query_from_keys(truth, "toy", "lift the box", 3)
-    out = retrieved_keys(train, query)
+    got = retrieved_keys(train, query)
+    assert got.source_keys == len(train[2])
+    out = got.keys
     np.testing.assert_allclose(out.t - out.t[0], truth.t - truth.t[0], atol=1e-12)
     np.testing.assert_allclose(out.keypoints, truth.keypoints, atol=1e-9)
     np.testing.assert_allclose(out.obj_pos, truth.obj_pos, atol=1e-9)
     assert len(resample_keys(train[0], 2 * len(train[0]))) == 2 * len(train[0])
+
+
+def test_key_count_weight_prefers_a_sequence_of_the_querys_length():
+    _, _, train = tiny_generator([piecewise_linear([10, 25, 40], n=81, seed=s) for s in range(2)])
+    query = query_from_keys(train[0], "toy", "lift the box", 3)
+    longer = resample_keys(train[0], len(train[0]) + 4)  # the same motion over more keys
+    assert retrieved_keys([longer, train[1]], query).source_keys == len(longer)  # nearer by conditioning
+    picked = retrieved_keys([longer, train[1]], query, key_count_weight=100.0)
+    assert picked.source_keys == len(train[1]) == query.n_keys
 
 
 class _Recorder(torch.nn.Module):
@@ -87,22 +98,41 @@ def test_partial_strength_starts_from_the_diffused_init_and_runs_the_remaining_s
 
 
 @pytest.mark.parametrize("strength", [0.3, 0.7, 1.0])
-def test_retrieval_init_respects_the_masks(strength: float):
+@pytest.mark.parametrize("timing", ["model", "retrieval"])
+def test_retrieval_init_respects_the_masks(strength: float, timing: str):
     seqs = [piecewise_linear(list(range(6, 80, 6)), n=81, seed=s) for s in range(3)]
     gen, _, keys = tiny_generator(seqs)  # untrained: the in-filling alone must hold the condition
     truth = _moved(keys[1], PlanarFrame(1.0, 2.0, -0.4))
     truth.obj_pos = truth.obj_pos + np.array([0.2, -0.1, 0.05])  # conditions no training motion has
     query = query_from_keys(truth, "toy", "lift the box", gen.window.waypoint_every)
     init = retrieved_keys([keys[0], keys[2]], query)
-    sampling = SamplingConfig("ddim", 4, 50.0, "retrieval", strength)
+    sampling = SamplingConfig("ddim", 4, 50.0, "retrieval", strength, timing, 0.0)
     out = gen.generate_keys(query, sampling, seed=0, init=init)
     assert len(out) == len(truth) > gen.window.keys  # several windows
     np.testing.assert_allclose(out.features()[0], truth.features()[0], atol=1e-5)
     for g, xy in query.waypoints.items():
         np.testing.assert_allclose(out.obj_pos[g, :2], xy, atol=1e-4)
     np.testing.assert_allclose(out.obj_pos[-1], query.target, atol=1e-4)
-    if strength == 1.0:  # the plain sampler: the init is not used
-        plain = gen.generate_keys(query, SamplingConfig("ddim", 4, 50.0, "noise", 1.0), seed=0)
+    if timing == "retrieval":  # every key time that of the retrieved motion (float32 rounding)
+        np.testing.assert_allclose(np.diff(out.t), np.diff(init.keys.t), atol=1e-4)
+    if strength == 1.0 and timing == "model":  # the plain sampler: the init is not used
+        plain = gen.generate_keys(query, SamplingConfig("ddim", 4, 50.0, "noise", 1.0, "model", 0.0), seed=0)
         np.testing.assert_array_equal(out.features(), plain.features())
     with pytest.raises(ValueError, match="retrieved keys"):
         gen.generate_keys(query, sampling, seed=0)  # a generator without a training set: noise only
+
+
+def test_matched_timing_keeps_the_retrieved_times_only_for_the_same_key_count():
+    seqs = [piecewise_linear(list(range(6, 80, 6)), n=81, seed=s) for s in range(2)]
+    gen, _, keys = tiny_generator(seqs)
+    query = query_from_keys(keys[1], "toy", "lift the box", gen.window.waypoint_every)
+    same = retrieved_keys([keys[0]], query)
+    other = retrieved_keys([resample_keys(keys[0], len(keys[0]) + 3)], query)
+    assert same.source_keys == query.n_keys != other.source_keys
+
+    def run(init, timing):
+        return gen.generate_keys(query, SamplingConfig("ddim", 4, 50.0, "retrieval", 0.5, timing, 0.0), 0, init)
+
+    np.testing.assert_array_equal(run(same, "matched").t, run(same, "retrieval").t)
+    np.testing.assert_array_equal(run(other, "matched").t, run(other, "model").t)
+    assert not np.allclose(run(other, "matched").t, run(other, "retrieval").t)

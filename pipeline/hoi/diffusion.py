@@ -79,6 +79,8 @@ class Diffusion:
             raise ValueError(f"sampler '{sampler}' is not one of {SAMPLERS}")
         if not 0.0 < strength <= 1.0:
             raise ValueError(f"sampling strength must be in (0, 1], got {strength}")
+        if hold is not None and x_init is None:
+            raise ValueError("sampling: hold needs x_init, the values it holds")
         x = torch.randn(cond.shape, generator=generator)
         if sampler == "ddpm":
             seq = list(range(self.steps - 1, -1, -1))
@@ -90,8 +92,6 @@ class Diffusion:
             seq = [n for n in seq if n <= start + 1e-9] or [seq[-1]]
             clean = mask * cond + (1 - mask) * x_init
             x = self.q_sample(clean, torch.full((x.shape[0],), seq[0], dtype=torch.long), x)
-        if hold is not None and x_init is None:
-            raise ValueError("sampling: hold needs x_init, the values it holds")
         x0 = x
         for i, n in enumerate(seq):
             nb = torch.full((x.shape[0],), n, dtype=torch.long)

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from pipeline.hoi import rotation as rot
 from pipeline.hoi.dataset import Normalizer, TaskContext
 from pipeline.hoi.diffusion import Diffusion
 from pipeline.hoi.dit.configuration_dit import DiffusionConfig, DitConfig, DitShape, SamplingConfig
@@ -18,7 +17,7 @@ from pipeline.hoi.dit.modeling_dit import DitDenoiser
 from pipeline.hoi.interpolation import interpolate, uniform_times
 from pipeline.hoi.masks import condition_mask
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
-from pipeline.hoi.retrieval import RetrievedInit
+from pipeline.hoi.retrieval import RetrievedInit, point_in_frame
 from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
 
 INITS = ("noise", "retrieval")
@@ -59,13 +58,6 @@ def query_from_keys(keys: HoiSequence, task: str, prompt: str, waypoint_every: i
     """The query whose answer ``keys`` is (conditions taken from ground truth)."""
     wps = {g: keys.obj_pos[g, :2].copy() for g in range(1, len(keys)) if g % waypoint_every == 0}
     return HoiQuery(task, prompt, keys.take([0]), len(keys), wps, keys.obj_pos[-1].copy())
-
-
-def _to_frame(p: np.ndarray, frame: PlanarFrame) -> np.ndarray:
-    p3 = np.zeros(3)
-    p3[: len(p)] = p
-    out = rot.rot_z(-frame.yaw) @ (p3 - np.array([frame.x, frame.y, 0.0]))
-    return out[: len(p)]
 
 
 class HoiGenerator:
@@ -169,9 +161,9 @@ class HoiGenerator:
             xy = like.layout.slices["obj_pos"].start + 1
             for slot in range(w.prefix, k):
                 if mask[slot, xy] and (w.start + slot) in query.waypoints:
-                    cond[slot, xy : xy + 2] = _to_frame(query.waypoints[w.start + slot], frame)
+                    cond[slot, xy : xy + 2] = point_in_frame(query.waypoints[w.start + slot], frame)
             if w.is_last:
-                cond[k - 1, xy : xy + 3] = _to_frame(np.asarray(query.target, dtype=np.float64), frame)
+                cond[k - 1, xy : xy + 3] = point_in_frame(np.asarray(query.target, dtype=np.float64), frame)
             c = torch.as_tensor(self.normalizer.norm(cond, query.task).astype(np.float32) * mask)[None]
             m = torch.as_tensor(mask)[None]
             x_init, hold = self._window_init(init_keys, w, query.task, keep_times)

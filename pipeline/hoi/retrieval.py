@@ -54,7 +54,7 @@ def nearest_index(train: list[HoiSequence], query: dict[str, np.ndarray], waypoi
     return int(np.argmin(dist))
 
 
-def _point_in(frame: PlanarFrame, p: np.ndarray) -> np.ndarray:
+def point_in_frame(p: np.ndarray, frame: PlanarFrame) -> np.ndarray:
     """A global point (x, y or x, y, z) in ``frame``."""
     p3 = np.zeros(3)
     p3[: len(p)] = p
@@ -67,11 +67,11 @@ def query_conditioning(query: HoiQuery) -> tuple[np.ndarray, dict[str, np.ndarra
     frame = PlanarFrame.of_root(query.initial, 0)
     slots = sorted(query.waypoints)
     u = np.asarray(slots, dtype=np.float64) / max(query.n_keys - 1, 1)
-    wps = np.array([_point_in(frame, np.asarray(query.waypoints[g], dtype=np.float64)) for g in slots])
+    wps = np.array([point_in_frame(np.asarray(query.waypoints[g], dtype=np.float64), frame) for g in slots])
     cond = {
         "initial": _initial_state(to_canonical(query.initial, frame)),
         "waypoints": wps.reshape(-1, 2),
-        "target": _point_in(frame, np.asarray(query.target, dtype=np.float64)),
+        "target": point_in_frame(np.asarray(query.target, dtype=np.float64), frame),
     }
     return u, cond
 

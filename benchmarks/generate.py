@@ -3,12 +3,12 @@ physics measured in the same run.
 
 For each task: run its scripted source demo and the annotation into a scratch artifacts root,
 then ``--trials`` generation trials (trial indices 0..N-1, the stage's own seeds; no camera
-rendering, which only accepted demos need and the stage reports separately). The bare
-controller then replays the recorded hybrid actions of up to three accepted trials from their
-recorded initial states (the same walks, reaches and grasps through the facade, without IK,
-planning, collision checks, recording or success checks): its real-time factor is the cost of
-controlled physics for the same motions, and raw ``mj_step`` replaying its controls gives
-physics throughput.
+rendering, which only accepted demos need and the stage reports separately). Right after each
+accepted trial, the bare controller replays its recorded hybrid actions from its recorded
+initial state (the same walks, reaches and grasps through the facade, without IK, planning,
+collision checks, recording or success checks): its real-time factor is the cost of
+controlled physics for the same motions, measured under the same load, and raw ``mj_step``
+replaying its controls gives physics throughput.
 
 ``efficiency`` = generation's simulated seconds per wall second / the bare controller's
 real-time factor (1.0: planning, IK, collision checks and recording cost nothing);
@@ -22,7 +22,6 @@ Writes benchmarks/results/generate.json.
 from __future__ import annotations
 
 import argparse
-import functools
 import sys
 import tempfile
 import time
@@ -34,6 +33,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
+from tqdm import tqdm  # noqa: E402
 
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.artifacts.mcap_episode import read_episode  # noqa: E402
@@ -41,14 +41,12 @@ from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.control.facade.controller import WholeBodyController  # noqa: E402
-from pipeline.generate.run import prepare_trials_dir, run_trials, trial_mcap  # noqa: E402
+from pipeline.generate.run import prepare_trials_dir, run_one, trial_mcap  # noqa: E402
 from pipeline.paths import TASKS_DIR  # noqa: E402
 from pipeline.sim.env import SimEnv  # noqa: E402
 from pipeline.sim.recorder import ACTION, QPOS, QVEL  # noqa: E402
 from pipeline.sim.scene import build_scene  # noqa: E402
 from stages import annotate_skills, generate_demos, source_demo  # noqa: E402
-
-REPLAYS = 3  # accepted trials the bare controller replays
 
 
 def load(task: str, profile: str, trials: int):
@@ -58,22 +56,28 @@ def load(task: str, profile: str, trials: int):
     return validate(cfg, "conf/", choices=choices, overrides=overrides)
 
 
-def bare_controller(cfg, episodes: list[Path]) -> dict:
-    """The facade alone replaying accepted trials' recorded hybrid actions (the same walks,
-    stances, reaches and grasps, at the dataset rate) from their recorded initial states: no
-    IK, planning, collision checks, recording or success checks. Returns its real-time factor
-    and raw mj_step's on the same controls (the same motion mix as generation, so efficiency
-    compares like with like; a separate walk-and-stand reference favoured tasks that mostly
-    stand)."""
-    env = SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
-    controller = WholeBodyController(env, cfg)
-    ctrls: list[np.ndarray] = []
-    controller.on_tick[:] = [lambda e: ctrls.append(e.data.ctrl.copy())]
-    per_tick = max(1, round(cfg.sim.physics_hz / cfg.sim.control_hz))
-    dt = 1.0 / cfg.sim.dataset_hz
-    sim_s = wall = cpu = raw_sim = raw_wall = 0.0
-    status = []
-    for path in episodes:
+class BareController:
+    """The facade alone replaying an accepted trial's recorded hybrid actions (the same walks,
+    stances, reaches and grasps, at the dataset rate) from its recorded initial state: no IK,
+    planning, collision checks, recording or success checks. ``totals`` sums its real-time
+    factor's parts and raw mj_step's on the same controls over the replays (the same motion mix
+    as generation, so efficiency compares like with like; a separate walk-and-stand reference
+    favoured tasks that mostly stand)."""
+
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.env = SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
+        self.controller = WholeBodyController(self.env, cfg)
+        self.totals = {"episodes": 0, "sim_s": 0.0, "wall_s": 0.0, "cpu_s": 0.0, "raw_sim_s": 0.0,
+                       "raw_wall_s": 0.0}  # fmt: skip
+        self.status: list[str] = []
+
+    def replay(self, path: Path) -> None:
+        env, controller, cfg, tot = self.env, self.controller, self.cfg, self.totals
+        ctrls: list[np.ndarray] = []
+        controller.on_tick[:] = [lambda e: ctrls.append(e.data.ctrl.copy())]
+        per_tick = max(1, round(cfg.sim.physics_hz / cfg.sim.control_hz))
+        dt = 1.0 / cfg.sim.dataset_hz
         ep = read_episode(path)
         env.reset(ep.meta.seed)  # the trial's fixture layout
         env.data.qpos[:] = ep.streams[QPOS].data[0]
@@ -82,17 +86,16 @@ def bare_controller(cfg, episodes: list[Path]) -> dict:
         controller.reset()
         start = mujoco.MjData(env.model)
         mujoco.mj_copyData(start, env.model, env.data)
-        ctrls.clear()
         t0, w0, c0 = env.time, time.perf_counter(), time.process_time()
         result = None
         for action in ep.streams[ACTION].data:
             result = controller.act(action, dt)
             if not result.ok:  # open loop, a replay may end early; its time still counts
                 break
-        wall += time.perf_counter() - w0
-        cpu += time.process_time() - c0
-        sim_s += env.time - t0
-        status.append(result.status if result is not None else "empty")
+        tot["wall_s"] += time.perf_counter() - w0
+        tot["cpu_s"] += time.process_time() - c0
+        tot["sim_s"] += env.time - t0
+        self.status.append(result.status if result is not None else "empty")
         data = mujoco.MjData(env.model)
         mujoco.mj_copyData(data, env.model, start)
         w0 = time.perf_counter()
@@ -100,12 +103,17 @@ def bare_controller(cfg, episodes: list[Path]) -> dict:
             data.ctrl[:] = u
             for _ in range(per_tick):
                 mujoco.mj_step(env.model, data)
-        raw_wall += time.perf_counter() - w0
-        raw_sim += len(ctrls) * per_tick * env.model.opt.timestep
-    controller.on_tick.clear()
-    return {"episodes": len(episodes), "replay_status": status, "sim_s": sim_s, "wall_s": wall,
-            "rtf": sim_s / wall if wall else None, "cpu_s": cpu, "cpu_rtf": sim_s / cpu if cpu else None,
-            "raw_rtf": raw_sim / raw_wall if raw_wall else None}  # fmt: skip
+        tot["raw_wall_s"] += time.perf_counter() - w0
+        tot["raw_sim_s"] += len(ctrls) * per_tick * env.model.opt.timestep
+        tot["episodes"] += 1
+        controller.on_tick.clear()
+
+    def summary(self) -> dict:
+        t = self.totals
+        return {"episodes": t["episodes"], "replay_status": self.status, "sim_s": t["sim_s"], "wall_s": t["wall_s"],
+                "rtf": t["sim_s"] / t["wall_s"] if t["wall_s"] else None, "cpu_s": t["cpu_s"],
+                "cpu_rtf": t["sim_s"] / t["cpu_s"] if t["cpu_s"] else None,
+                "raw_rtf": t["raw_sim_s"] / t["raw_wall_s"] if t["raw_wall_s"] else None}  # fmt: skip
 
 
 def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
@@ -117,53 +125,48 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     prep_s = time.perf_counter() - w0
     out = root / task / "bench_trials"
     prepare_trials_dir(out, "benchmark")
-    build = functools.partial(generate_demos.build_runner, cfg, str(paths.annotate_skills.skills),
-                              str(paths.annotate_skills.episode))  # fmt: skip
-    build_cpu = 0.0
-
-    def make():
-        nonlocal build_cpu
-        c0 = time.process_time()
-        runner = build()
-        build_cpu += time.process_time() - c0
-        return runner
-
-    cpu0, w0 = time.process_time(), time.perf_counter()
-    results = run_trials(make, out, cfg.generate_demos)
-    cpu_min, wall = (time.process_time() - cpu0) / 60.0, time.perf_counter() - w0
-    accepted_files = [trial_mcap(out, i) for i in sorted(results) if results[i].accepted][:REPLAYS]
-    bare = bare_controller(cfg, accepted_files)
-    rs = [results[i] for i in sorted(results)]
-    accepted = sum(r.accepted for r in rs)
-    sim_s = sum(r.sim_s for r in rs)
-    trial_wall = sum(r.wall_s for r in rs)
-    physics = sum(r.physics_wall_s for r in rs)
+    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+    bare = BareController(cfg)
+    # Trials in index order as the stage runs them (one worker), each accepted one replayed by
+    # the bare controller right after it: both phases run under the same load, so the ratio is
+    # generation's own overhead on a machine that other jobs share (measured three replays after
+    # all trials, one run's box_lift_floor came out at 0.73 and the next at 0.81).
+    results, trial_wall, trial_cpu, wall0 = [], 0.0, 0.0, time.perf_counter()
+    for i in tqdm(range(trials), desc=f"benchmark {task}", unit="trial"):
+        w, c = time.perf_counter(), time.process_time()
+        r = run_one(runner, out, i, cfg.generate_demos.keep_rejected)
+        trial_wall += time.perf_counter() - w
+        trial_cpu += time.process_time() - c
+        results.append(r)
+        if r.accepted:
+            bare.replay(trial_mcap(out, i))
+    wall = time.perf_counter() - wall0
+    base = bare.summary()
+    accepted = sum(r.accepted for r in results)
+    sim_s = sum(r.sim_s for r in results)
+    physics = sum(r.physics_wall_s for r in results)
     failures: dict[str, int] = {}
-    for r in rs:
+    for r in results:
         if not r.accepted:
             failures[r.reason] = failures.get(r.reason, 0) + 1
     gen_rtf = sim_s / trial_wall
-    # The same ratio in CPU time (the trials' process time, the runner's construction left out as
-    # the wall figure leaves it out): on a machine shared with other jobs, the wall ratio compares
-    # two phases run under different load (0.67-1.29 across one run's tasks, beside 4 other
-    # processes on 2 cores), CPU time is what each phase itself spent.
-    gen_cpu_rtf = sim_s / (cpu_min * 60.0 - build_cpu)
+    gen_cpu_rtf = sim_s / trial_cpu  # the trials' own process time (no runner construction)
     return {
-        "trials": len(rs),
+        "trials": len(results),
         "accepted": accepted,
-        "success_rate": accepted / len(rs),
-        "demos_per_cpu_min": accepted / cpu_min,
+        "success_rate": accepted / len(results),
+        "demos_per_cpu_min": accepted / (trial_cpu / 60.0),
         "physics_share": physics / trial_wall,
-        "efficiency": gen_rtf / bare["rtf"] if bare["rtf"] else None,
-        "efficiency_cpu": gen_cpu_rtf / bare["cpu_rtf"] if bare["cpu_rtf"] else None,
+        "efficiency": gen_rtf / base["rtf"] if base["rtf"] else None,
+        "efficiency_cpu": gen_cpu_rtf / base["cpu_rtf"] if base["cpu_rtf"] else None,
         "generation_rtf": gen_rtf,
-        "sim_s_per_trial": sim_s / len(rs),
-        "wall_s_per_trial": trial_wall / len(rs),
+        "sim_s_per_trial": sim_s / len(results),
+        "wall_s_per_trial": trial_wall / len(results),
         "wall_s_total": wall,
         "failures": failures,
         "source_and_annotate_wall_s": prep_s,
-        "bare_controller": bare,
-        "raw_physics_rtf": bare["raw_rtf"],
+        "bare_controller": base,
+        "raw_physics_rtf": base["raw_rtf"],
     }
 
 

@@ -58,7 +58,9 @@ def load_results(trials: Path) -> dict[int, TrialResult]:
     return out
 
 
-def _run_one(runner: TrialRunner, trials: Path, i: int, keep_rejected: bool) -> TrialResult:
+def run_one(runner: TrialRunner, trials: Path, i: int, keep_rejected: bool) -> TrialResult:
+    """Run trial ``i`` into ``trials`` (its MCAP, deleted if rejected and not kept, and its result
+    file); the result carries its wall and physics seconds."""
     t0 = time.perf_counter()
     physics0 = runner.env.physics_wall_s
     result = runner.run(i, trial_mcap(trials, i))  # the episode writer is atomic itself
@@ -75,7 +77,7 @@ def _init_worker(make_runner, trials: str, keep_rejected: bool) -> None:
 
 
 def _worker_trial(i: int) -> TrialResult:
-    return _run_one(_WORKER["runner"], _WORKER["trials"], i, _WORKER["keep"])
+    return run_one(_WORKER["runner"], _WORKER["trials"], i, _WORKER["keep"])
 
 
 def run_trials(make_runner, trials: Path, gen, log=print) -> dict[int, TrialResult]:
@@ -106,7 +108,7 @@ def run_trials(make_runner, trials: Path, gen, log=print) -> dict[int, TrialResu
         if gen.num_workers <= 1:
             runner = make_runner()
             for i in pending:
-                seen(_run_one(runner, trials, i, gen.keep_rejected))
+                seen(run_one(runner, trials, i, gen.keep_rejected))
                 if enough():
                     break
         else:

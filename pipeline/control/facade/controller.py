@@ -22,6 +22,12 @@ from pipeline.sim.env import SimEnv
 from pipeline.sim.ids import id_mask
 from pipeline.sim.spatial import quat_yaw
 
+# A tracked IK solution whose sphere-model distance to the world is at least this (m) clears
+# the next step's check too (``follow``). The checker reports distances exactly up to two grid
+# cells beyond its largest sphere (conf/control/collision: grid_resolution 0.01 m), so this is
+# the largest clearance it can see for every link.
+CLEARANCE = 0.02
+
 DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
 
 
@@ -298,6 +304,7 @@ class WholeBodyController:
         # in a step (step 0 and an escalation are fresh solves, unbounded)
         step_z = self.loco.cfg.stand.pelvis_height_rate * dt
         tol, retry_at, blocked = self.ik.cfg.position_tolerance, 0.0, None
+        clear = False  # the last tracked solution's check found nothing within CLEARANCE
         for k in range(steps):
             aims, g = targets(k), np.clip(grasp(k), 0.0, 1.0)
             carrying = bool(np.any(g > 0))
@@ -315,7 +322,15 @@ class WholeBodyController:
                 retry_at, blocked = (0.0 if worst <= tol else worst + tol), (joint_set if hit else None)
             else:
                 sol = self.ik.solve(plan, aims, joint_sets=[joint_set], pelvis_step=step_z, iterations=rf.iterations)
-                hit = self._collides(sol.qpos, carrying)
+                # A tracked solution right after one with nothing within CLEARANCE of the world
+                # is not checked (every other step at most): a link would have to close 3 cm in
+                # one step (0.75 m/s at 25 Hz) to be 1 cm deep, and the fastest closing from a
+                # clear step seen in three trials of each task was 1.1 cm (box_table_to_shelf;
+                # under 2 mm elsewhere). Physics still reports any contact.
+                if clear:
+                    hit, clear = False, False
+                else:
+                    hit, clear = self._check(sol.qpos, carrying)
                 blocked = blocked if hit else None
                 worst = max(sol.position_errors.values(), default=0.0)
                 # The set that sufficed so far misses the targets (or misses by more than
@@ -405,11 +420,16 @@ class WholeBodyController:
         """Whether the sphere model puts the robot in ``qpos`` deeper than
         ``follow.collision_depth`` into the world in its current state, under this facade's
         contact rule (False without a checker)."""
+        return self._check(qpos, carrying)[0]
+
+    def _check(self, qpos: np.ndarray, carrying: bool) -> tuple[bool, bool]:
+        """``_collides``, and whether nothing the rule checks is within ``CLEARANCE``."""
         if self.checker is None:
-            return False
+            return False, False
         self.checker.set_world(self.env.data)
         result = self.checker.check(qpos, self._carrying if carrying else self._free_hands)
-        return bool(result.collides[0]) and -float(result.min_distance[0]) > self.cfg.follow.collision_depth
+        d = float(result.min_distance[0])
+        return bool(result.collides[0]) and -d > self.cfg.follow.collision_depth, d >= CLEARANCE
 
     def _move_to(self, qpos: np.ndarray, settle_s: float) -> MotionResult:
         """Interpolate the upper-body targets and pelvis height to those of ``qpos``."""

@@ -642,6 +642,7 @@ control:
       iterations: 8
       max_ik_error: 0.05
       collision_depth: 0.01
+      resolve_tolerance: 0.0001
     contact_bodies:
     - left_wrist_yaw_link
     - right_wrist_yaw_link

@@ -24,6 +24,11 @@ follow:
   # shallower overlap is clearance in the real geometry (escalating on a 5-7 mm graze of the
   # board above box_table_to_shelf's place took a squatting set).
   collision_depth: 0.01
+  # A tracking step whose palm targets moved less than this (m; rotation-matrix entries too)
+  # from those of the solution in use keeps it: a fifth to a third of the steps (the source's
+  # holds); from there the IK moves the joints by under 1e-4 rad, a hundredth of the motion
+  # noise added to every step.
+  resolve_tolerance: 1.0e-4
 contact_bodies: [left_wrist_yaw_link, right_wrist_yaw_link, left_wrist_pitch_link, right_wrist_pitch_link,
                  left_wrist_roll_link, right_wrist_roll_link]
 carry_contact_bodies: [left_elbow_link, right_elbow_link, left_shoulder_yaw_link, right_shoulder_yaw_link,

@@ -37,6 +37,9 @@ class FollowConfig:
     # m: with a collision checker, a solution whose links the sphere model puts deeper than
     # this into the world counts as colliding (the model is inflated by collision.margin)
     collision_depth: float = MISSING
+    # m (and rotation-matrix entries): a step whose palm targets are all within this of those
+    # the current solution was solved for keeps that solution (0: solve every step)
+    resolve_tolerance: float = MISSING
 
 
 @dataclass

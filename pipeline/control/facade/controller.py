@@ -305,10 +305,13 @@ class WholeBodyController:
         step_z = self.loco.cfg.stand.pelvis_height_rate * dt
         tol, retry_at, blocked = self.ik.cfg.position_tolerance, 0.0, None
         clear = False  # the last tracked solution's check found nothing within CLEARANCE
+        solved_for = None  # the targets (``_target_vector``) the solution in use was solved for
         for k in range(steps):
             aims, g = targets(k), np.clip(grasp(k), 0.0, 1.0)
             carrying = bool(np.any(g > 0))
+            wanted = _target_vector(aims)
             if joint_set is None:
+                solved_for = wanted
                 sol, hit = self._fresh_solve(plan, aims, carrying, carrying)
                 # A start the IK only misses (no collision) by less than max_ik_error is tracked
                 # as a later step would be: a replay's targets are the source's commanded poses,
@@ -321,7 +324,13 @@ class WholeBodyController:
                 # a fresh solve already: an escalation now would find the same
                 retry_at, blocked = (0.0 if worst <= tol else worst + tol), (joint_set if hit else None)
             else:
-                sol = self.ik.solve(plan, aims, joint_sets=[joint_set], pelvis_step=step_z, iterations=rf.iterations)
+                # Targets that held still (a hold in the source) keep the solution in use: solved
+                # again from it, the joints would move by under 1e-4 rad, a hundredth of the
+                # motion noise. Its collision check below is still made (the world moves).
+                if len(wanted) != len(solved_for) or np.max(np.abs(wanted - solved_for)) >= rf.resolve_tolerance:
+                    solved_for = wanted
+                    sol = self.ik.solve(plan, aims, joint_sets=[joint_set], pelvis_step=step_z,
+                                        iterations=rf.iterations)  # fmt: skip
                 # A tracked solution right after one with nothing within CLEARANCE of the world
                 # is not checked (every other step at most): a link would have to close 3 cm in
                 # one step (0.75 m/s at 25 Hz) to be 1 cm deep, and the fastest closing from a
@@ -344,7 +353,7 @@ class WholeBodyController:
                     keep = carrying and not self._floating[joint_set]
                     fresh, fresh_hit = self._fresh_solve(plan, aims, carrying, keep)
                     if self._rank(fresh, fresh_hit, keep) < self._rank(sol, hit, keep):
-                        sol, hit, joint_set = fresh, fresh_hit, fresh.joint_set
+                        sol, hit, joint_set, solved_for = fresh, fresh_hit, fresh.joint_set, wanted
                         worst = max(sol.position_errors.values(), default=math.inf)
                     retry_at = 0.0 if worst <= tol else worst + tol
                     blocked = joint_set if hit else None
@@ -447,6 +456,13 @@ class WholeBodyController:
             self.action.command[3] = h0 + s * (h1 - h0)
 
         return self._run(duration + settle_s, update=update)
+
+
+def _target_vector(aims: list[PalmTarget]) -> np.ndarray:
+    """The palm targets as one vector (positions, then rotation matrices where given)."""
+    parts = [np.asarray(t.pos, float).ravel() for t in aims]
+    parts += [np.asarray(t.rot, float).ravel() for t in aims if t.rot is not None]
+    return np.concatenate(parts) if parts else np.zeros(0)
 
 
 def _side(site: str) -> str:

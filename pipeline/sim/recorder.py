@@ -73,19 +73,15 @@ class StateRecorder:
 
     def record_state(self) -> None:
         d, t = self.env.data, self.env.time
+        qpos = d.qpos.copy()
         if self.defer:
-            qpos = d.qpos.copy()
             self._pending.append((t, qpos, d.qvel.copy(), d.ctrl.copy()))
-            if not self.transforms:
-                self._states.append((t, qpos))
-            else:
-                self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
-            return
-        self._write_state(t, d.qpos, d.qvel, d.ctrl)
+        else:
+            self._write_state(t, qpos, d.qvel, d.ctrl)
         if self.transforms:
             self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
         else:
-            self._states.append((t, d.qpos.copy()))
+            self._states.append((t, qpos))
 
     def _write_state(self, t: float, qpos, qvel, ctrl) -> None:
         # the column names go with a stream's first sample only (the writer compares them with

@@ -22,12 +22,6 @@ from pipeline.sim.env import SimEnv
 from pipeline.sim.ids import id_mask
 from pipeline.sim.spatial import quat_yaw
 
-# A tracked IK solution whose sphere-model distance to the world is at least this (m) clears
-# the next step's check too (``follow``). The checker reports distances exactly up to two grid
-# cells beyond its largest sphere (conf/control/collision: grid_resolution 0.01 m), so this is
-# the largest clearance it can see for every link.
-CLEARANCE = 0.02
-
 DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
 
 
@@ -89,6 +83,11 @@ class WholeBodyController:
             hands = (self._contact_ok, self._entity_bodies)
             self._free_hands = checker.contact_rules(self._entity_bodies, [hands])
             self._carrying = checker.contact_rules(self._entity_bodies, [hands, (self._carry_ok, self._object_bodies)])
+            # A tracked IK solution at least this far (m) from the world clears the next step's
+            # check too (``follow``): the checker resolves distances up to two grid cells beyond
+            # its largest sphere (2 cm with control.collision.grid_resolution 0.01), the most it
+            # can see for every link.
+            self._clearance = 2.0 * checker.cfg.grid_resolution
         self.on_tick: list[Callable[[SimEnv], None]] = []
         # The last commanded palm targets (world): a squeeze stays a squeeze when a
         # following motion is given relative to them.
@@ -304,7 +303,7 @@ class WholeBodyController:
         # in a step (step 0 and an escalation are fresh solves, unbounded)
         step_z = self.loco.cfg.stand.pelvis_height_rate * dt
         tol, retry_at, blocked = self.ik.cfg.position_tolerance, 0.0, None
-        clear = False  # the last tracked solution's check found nothing within CLEARANCE
+        clear = False  # the last tracked solution's check found nothing within _clearance
         solved_for = None  # the targets (``_target_vector``) the solution in use was solved for
         for k in range(steps):
             aims, g = targets(k), np.clip(grasp(k), 0.0, 1.0)
@@ -331,7 +330,7 @@ class WholeBodyController:
                     solved_for = wanted
                     sol = self.ik.solve(plan, aims, joint_sets=[joint_set], pelvis_step=step_z,
                                         iterations=rf.iterations)  # fmt: skip
-                # A tracked solution right after one with nothing within CLEARANCE of the world
+                # A tracked solution right after one with nothing within _clearance (2 cm) of the world
                 # is not checked (every other step at most): a link would have to close 3 cm in
                 # one step (0.75 m/s at 25 Hz) to be 1 cm deep, and the fastest closing from a
                 # clear step seen in three trials of each task was 1.1 cm (box_table_to_shelf;
@@ -432,13 +431,13 @@ class WholeBodyController:
         return self._check(qpos, carrying)[0]
 
     def _check(self, qpos: np.ndarray, carrying: bool) -> tuple[bool, bool]:
-        """``_collides``, and whether nothing the rule checks is within ``CLEARANCE``."""
+        """``_collides``, and whether nothing the rule checks is within ``_clearance``."""
         if self.checker is None:
             return False, False
         self.checker.set_world(self.env.data)
         result = self.checker.check(qpos, self._carrying if carrying else self._free_hands)
         d = float(result.min_distance[0])
-        return bool(result.collides[0]) and -d > self.cfg.follow.collision_depth, d >= CLEARANCE
+        return bool(result.collides[0]) and -d > self.cfg.follow.collision_depth, d >= self._clearance
 
     def _move_to(self, qpos: np.ndarray, settle_s: float) -> MotionResult:
         """Interpolate the upper-body targets and pelvis height to those of ``qpos``."""

@@ -17,6 +17,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/errors.py
       - pipeline/paths.py
+      - pipeline/spatial.py
       - pipeline/config
       - pipeline/robot
       - pipeline/task
@@ -50,6 +51,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/errors.py
       - pipeline/paths.py
+      - pipeline/spatial.py
       - pipeline/config
       - pipeline/robot
       - pipeline/task
@@ -77,6 +79,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/errors.py
       - pipeline/paths.py
+      - pipeline/spatial.py
       - pipeline/config
       - pipeline/robot
       - pipeline/task
@@ -105,6 +108,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/errors.py
       - pipeline/paths.py
+      - pipeline/spatial.py
       - pipeline/config
       - pipeline/robot
       - pipeline/task
@@ -130,6 +134,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/errors.py
       - pipeline/paths.py
+      - pipeline/spatial.py
       - pipeline/config
       - pipeline/robot
       - pipeline/task
@@ -173,6 +178,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/errors.py
       - pipeline/paths.py
+      - pipeline/spatial.py
       - pipeline/config
       - pipeline/robot
       - pipeline/task

@@ -30,11 +30,11 @@ import numpy as np  # noqa: E402
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
-from pipeline.control.action import UPPER_BODY_JOINTS  # noqa: E402
 from pipeline.control.locomotion import LocomotionController  # noqa: E402
+from pipeline.robot.action import UPPER_BODY_JOINTS  # noqa: E402
 from pipeline.sim.env import SimEnv  # noqa: E402
 from pipeline.sim.scene import build_scene  # noqa: E402
-from pipeline.sim.spatial import quat_yaw  # noqa: E402
+from pipeline.spatial import quat_yaw  # noqa: E402
 from pipeline.task.schema import EntitySpec, GeomSpec, Placement, TaskConfig  # noqa: E402
 
 WALK_HEIGHT = 0.75  # m, commanded pelvis height while walking

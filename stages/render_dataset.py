@@ -17,8 +17,8 @@ from pipeline.artifacts.lerobot_io import LeRobotWriter, features_for
 from pipeline.artifacts.mcap_episode import read_episode
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.schema import RootConfig
-from pipeline.control.action import ACTION_NAMES
-from pipeline.control.observation import state_names
+from pipeline.robot.action import ACTION_NAMES
+from pipeline.robot.observation import state_names
 from pipeline.sim.env import SimEnv
 from pipeline.sim.replay import replay_frames
 from pipeline.sim.scene import build_scene

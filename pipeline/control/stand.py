@@ -6,11 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pipeline.control.action import UPPER_BODY_JOINTS, HybridAction
 from pipeline.control.pd import JointPD
+from pipeline.robot.action import UPPER_BODY_JOINTS, HybridAction
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import StateRecorder
-from pipeline.sim.spatial import tilt_deg
+from pipeline.spatial import tilt_deg
 
 
 @dataclass

@@ -18,8 +18,8 @@ from pipeline.artifacts.atomic import atomic_path
 from pipeline.artifacts.episode import ImageStream
 from pipeline.artifacts.lerobot_io import LeRobotWriter, features_for
 from pipeline.artifacts.mcap_episode import read_episode, write_episode
-from pipeline.control.action import ACTION_NAMES
-from pipeline.control.observation import state_names
+from pipeline.robot.action import ACTION_NAMES
+from pipeline.robot.observation import state_names
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import QPOS, transforms_from_qpos
 from pipeline.sim.replay import replay_frames

@@ -11,8 +11,8 @@ import numpy as np
 
 from pipeline.control.facade.controller import WholeBodyController
 from pipeline.sim.env import SimEnv
-from pipeline.sim.spatial import yaw_quat
 from pipeline.skills.timeline import hand_geoms, subtree_geoms
+from pipeline.spatial import yaw_quat
 
 # Lateral offsets (m) of the one detour waypoint tried when the straight walk collides, nearest
 # first: a shelf-sized obstacle (0.6-0.9 m wide) is passed with room for the walk's sway

@@ -15,7 +15,7 @@ import numpy as np
 from pipeline.artifacts.episode import Stream
 from pipeline.generate.adapt import SkillPlan
 from pipeline.sim.env import SimEnv
-from pipeline.sim.spatial import quat_yaw
+from pipeline.spatial import quat_yaw
 
 # A transfer walk (the source walked holding an object) is capped at the source walk's own
 # command magnitudes, but at least this share of the facade's caps in each component, so that

@@ -26,8 +26,8 @@ from pipeline.generate.seeds import trial_seed
 from pipeline.generate.source import SourceReplay
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.sim.spatial import yaw_quat
 from pipeline.skills.dag import SkillDAG
+from pipeline.spatial import yaw_quat
 from pipeline.task.success import SuccessEvaluator
 
 MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this close to the source's

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pipeline.hoi.rotation import quat_to_matrix
-from pipeline.sim.spatial import euler_deg_quat
+from pipeline.spatial import euler_deg_quat
 from pipeline.task.schema import GeomSpec, TaskConfig
 
 

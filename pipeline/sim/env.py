@@ -10,7 +10,7 @@ import numpy as np
 
 from pipeline.sim.layout import PlanarPose, apply_entity_pose, sample_layout, sample_robot_pose
 from pipeline.sim.scene import Scene
-from pipeline.sim.spatial import yaw_quat
+from pipeline.spatial import yaw_quat
 
 
 @dataclass

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pipeline.errors import ConfigError
-from pipeline.sim.spatial import rotate_z
+from pipeline.spatial import rotate_z
 from pipeline.task.schema import EntitySpec, Randomization, TaskConfig
 
 
@@ -68,7 +68,7 @@ def sample_robot_pose(task: TaskConfig, rng: np.random.Generator | None) -> Plan
 def apply_entity_pose(scene, qpos: np.ndarray, name: str, pose: PlanarPose) -> None:
     """Objects move through their free joint (in ``qpos``); fixtures through the model's
     body pose (they have no joint), which is why episodes record the layout."""
-    from pipeline.sim.spatial import yaw_quat
+    from pipeline.spatial import yaw_quat
 
     ent = scene.entities[name]
     quat = yaw_quat(pose.yaw)

@@ -7,7 +7,7 @@ import numpy as np
 
 from pipeline.artifacts.episode import EpisodeMeta, TransformStream
 from pipeline.artifacts.mcap_episode import EpisodeWriter
-from pipeline.control.action import ACTION_NAMES
+from pipeline.robot.action import ACTION_NAMES
 from pipeline.sim.env import SimEnv
 
 QPOS, QVEL, CTRL, ACTION = "/state/qpos", "/state/qvel", "/state/ctrl", "/action"

@@ -11,7 +11,7 @@ import numpy as np
 
 from pipeline.artifacts.episode import Episode
 from pipeline.artifacts.errors import ArtifactError
-from pipeline.control.observation import proprioception
+from pipeline.robot.observation import proprioception
 from pipeline.sim.env import SimEnv
 from pipeline.sim.layout import PlanarPose
 from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL

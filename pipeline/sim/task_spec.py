@@ -9,7 +9,7 @@ import numpy as np
 
 from pipeline.errors import ConfigError
 from pipeline.paths import TASKS_DIR
-from pipeline.sim.spatial import euler_deg_quat, yaw_quat
+from pipeline.spatial import euler_deg_quat, yaw_quat
 from pipeline.task.schema import BodySpec, EntitySpec, GeomSpec, TaskConfig
 
 GEOM_TYPES = {

@@ -102,7 +102,7 @@ def build_timeline(
     )  # fmt: skip
     action = episode.streams.get("/action")
     if action is not None:
-        from pipeline.control.action import UPPER_BODY_JOINTS
+        from pipeline.robot.action import UPPER_BODY_JOINTS
 
         r = scene.robot
         upper_adr = np.array([r.qpos_adr[r.joint_names.index(j)] for j in UPPER_BODY_JOINTS])

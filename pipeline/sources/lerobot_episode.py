@@ -1,7 +1,7 @@
 """One episode of a LeRobot v3 dataset the project wrote, as a kinematic MCAP episode.
 
-The dataset holds ``observation.state`` (``pipeline/control/observation.py``) and ``action``
-(``pipeline/control/action.py``) at the dataset rate, not the full simulation state. The
+The dataset holds ``observation.state`` (``pipeline/robot/observation.py``) and ``action``
+(``pipeline/robot/action.py``) at the dataset rate, not the full simulation state. The
 importer rebuilds the robot's qpos from it: joint angles and pelvis height directly, roll and
 pitch from the gravity direction, yaw and planar position by integrating the recorded base
 velocities from the task's start pose. Objects stay at the task's nominal layout (the dataset
@@ -18,9 +18,9 @@ import numpy as np
 from pipeline.artifacts.episode import Episode, EpisodeMeta, Stream
 from pipeline.artifacts.errors import ArtifactError
 from pipeline.artifacts.lerobot_io import open_lerobot_dataset
-from pipeline.control.action import ACTION_DIM, ACTION_NAMES
+from pipeline.robot.action import ACTION_DIM, ACTION_NAMES
 from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names
-from pipeline.sim.spatial import rotate_z, yaw_quat
+from pipeline.spatial import rotate_z, yaw_quat
 
 STATE_DIM = 70
 

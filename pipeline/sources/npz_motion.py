@@ -21,9 +21,9 @@ import numpy as np
 from pipeline.artifacts.atomic import atomic_path
 from pipeline.artifacts.episode import Episode, EpisodeMeta, Stream, TransformStream
 from pipeline.artifacts.errors import ArtifactError
-from pipeline.control.action import ACTION_NAMES, UPPER_BODY_JOINTS
+from pipeline.robot.action import ACTION_NAMES, UPPER_BODY_JOINTS
 from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names
-from pipeline.sim.spatial import quat_yaw, rotate_z
+from pipeline.spatial import quat_yaw, rotate_z
 
 REQUIRED = ("fps", "joint_pos", "joint_vel", "body_pos_w", "body_quat_w", "body_lin_vel_w",
             "body_ang_vel_w", "joint_names", "body_names")  # fmt: skip

@@ -22,7 +22,7 @@ from pipeline.control.ik.solver import PalmTarget
 from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.sim.spatial import euler_deg_quat, quat_yaw, rotate_z
+from pipeline.spatial import euler_deg_quat, quat_yaw, rotate_z
 from pipeline.task.demo import DemoStep
 from pipeline.task.success import SuccessEvaluator
 

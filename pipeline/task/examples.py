@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from pipeline.errors import ConfigError
-from pipeline.sim.spatial import euler_deg_quat, yaw_quat
+from pipeline.spatial import euler_deg_quat, yaw_quat
 from pipeline.task.schema import ExamplePose, TaskExample
 
 

@@ -11,8 +11,8 @@ import pytest
 
 from pipeline.artifacts.mcap_episode import read_episode
 from pipeline.artifacts.paths import ArtifactPaths
-from pipeline.control.action import UPPER_BODY_JOINTS
 from pipeline.control.ik.solver import PalmTarget, WholeBodyIK
+from pipeline.robot.action import UPPER_BODY_JOINTS
 from pipeline.sim.env import SimEnv
 from pipeline.skills.dag import SkillGraphError
 from pipeline.sources.npz_motion import Motion, save_motion

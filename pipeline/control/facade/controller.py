@@ -15,12 +15,12 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from pipeline.control.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
 from pipeline.control.ik.solver import IKResult, PalmTarget, WholeBodyIK
 from pipeline.control.locomotion import LocomotionController
+from pipeline.robot.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
 from pipeline.sim.env import SimEnv
 from pipeline.sim.ids import id_mask
-from pipeline.sim.spatial import quat_yaw
+from pipeline.spatial import quat_yaw
 
 DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
 

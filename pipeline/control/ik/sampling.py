@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.control.action import UPPER_BODY_JOINTS
+from pipeline.robot.action import UPPER_BODY_JOINTS
 
 COM_CENTRE_WEIGHT = 1e-4
 

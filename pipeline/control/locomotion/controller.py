@@ -17,13 +17,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pipeline.control.action import UPPER_BODY_JOINTS
 from pipeline.control.locomotion.config import LocomotionConfig
 from pipeline.control.locomotion.fall import FallDetector
 from pipeline.control.locomotion.gait import SIDES, GaitPlanner, GaitSample
 from pipeline.control.locomotion.state import StateSync
 from pipeline.control.locomotion.wbc import WholeBodySolver, sole_corner_frames
 from pipeline.control.placo_model import load_placo_robot
+from pipeline.robot.action import UPPER_BODY_JOINTS
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.scene import Scene
 

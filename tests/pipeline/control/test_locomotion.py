@@ -9,8 +9,8 @@ import pytest
 
 from pipeline.config.compose import compose
 from pipeline.config.validate import validate
-from pipeline.control.action import UPPER_BODY_JOINTS
 from pipeline.errors import ConfigError
+from pipeline.robot.action import UPPER_BODY_JOINTS
 from tests.conftest import load_config
 
 WALK_HEIGHT = 0.75

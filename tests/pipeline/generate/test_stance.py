@@ -18,7 +18,7 @@ from pipeline.generate.adapt import SkillPlan
 from pipeline.generate.source import SourceReplay
 from pipeline.generate.trial import TrialRunner
 from pipeline.sim.env import SimEnv
-from pipeline.sim.spatial import yaw_quat
+from pipeline.spatial import yaw_quat
 
 STATE_HZ = 50.0
 

@@ -6,10 +6,10 @@ import numpy as np
 
 from pipeline.artifacts.episode import EpisodeMeta
 from pipeline.artifacts.lerobot_io import LeRobotWriter, features_for
-from pipeline.control.action import ACTION_NAMES
-from pipeline.control.observation import proprioception, state_names
 from pipeline.control.pd import JointPD
 from pipeline.control.stand import hold_action
+from pipeline.robot.action import ACTION_NAMES
+from pipeline.robot.observation import proprioception, state_names
 from pipeline.sim.env import SimEnv
 from pipeline.sources.lerobot_episode import import_lerobot_episode
 

@@ -15,7 +15,7 @@ from pipeline.control.stand import run_stand
 from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
 from pipeline.sim.layout import sample_layout
-from pipeline.sim.spatial import rotate_z
+from pipeline.spatial import rotate_z
 from pipeline.task.examples import apply_example
 from pipeline.task.predicates import check_task
 from pipeline.task.success import SuccessEvaluator

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.sim.spatial import quat_yaw, rotate_z
+from pipeline.spatial import quat_yaw, rotate_z
 
 
 def state_names(joint_names: list[str]) -> list[str]:

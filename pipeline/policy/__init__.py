@@ -1,0 +1,1 @@
+"""Visuomotor policies trained by ``train_policy`` (docs/policy.md)."""

@@ -1,5 +1,10 @@
 # The hoiforge DAG. Paths follow pipeline/artifacts/paths.py (a test checks they agree);
 # each stage reads params.yaml (composed from conf/) and lists only the top-level keys it reads.
+#
+# Code deps (entries under pipeline/, stages/, scripts/) are what the stage's cmd imports, computed
+# by scripts/dvc_deps.py and checked by tests/test_dvc_deps.py: after adding a stage or changing
+# imports run `python scripts/dvc_deps.py --fix` (it rewrites only those entries, sorted, and keeps
+# the hand-written ones — assets/g1, upstream artifacts — after them).
 stages:
   fetch_model:
     cmd: python scripts/fetch_g1.py --params params.yaml
@@ -12,18 +17,22 @@ stages:
   scene_check:
     cmd: python -m stages.scene_check --params params.yaml
     deps:
-      - stages/scene_check.py
-      - stages/runner.py
       - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
-      - pipeline/config
-      - pipeline/robot
-      - pipeline/task
-      - pipeline/sim
-      - pipeline/control
       - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/paths.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
+      - stages/runner.py
+      - stages/scene_check.py
       - assets/g1
     params:
       - artifacts_root
@@ -46,18 +55,22 @@ stages:
   render_dataset:
     cmd: python -m stages.render_dataset --params params.yaml
     deps:
+      - pipeline/__init__.py
+      - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/paths.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
       - stages/render_dataset.py
       - stages/runner.py
-      - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
-      - pipeline/config
-      - pipeline/robot
-      - pipeline/task
-      - pipeline/sim
-      - pipeline/control
-      - pipeline/artifacts
       - assets/g1
       - artifacts/${task.name}/scene_check/episodes
     params:
@@ -74,19 +87,23 @@ stages:
   source_demo:
     cmd: python -m stages.source_demo --params params.yaml
     deps:
-      - stages/source_demo.py
-      - stages/runner.py
       - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
-      - pipeline/config
-      - pipeline/robot
-      - pipeline/task
-      - pipeline/sim
-      - pipeline/control
       - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/paths.py
+      - pipeline/robot
+      - pipeline/sim
       - pipeline/sources
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
+      - stages/runner.py
+      - stages/source_demo.py
       - assets/g1
     params:
       - artifacts_root
@@ -103,18 +120,23 @@ stages:
   annotate_skills:
     cmd: python -m stages.annotate_skills --params params.yaml
     deps:
-      - stages/annotate_skills.py
-      - stages/runner.py
       - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
+      - pipeline/artifacts
       - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/paths.py
       - pipeline/robot
-      - pipeline/task
       - pipeline/sim
       - pipeline/skills
-      - pipeline/artifacts
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
+      - stages/annotate_skills.py
+      - stages/runner.py
       - assets/g1
       - artifacts/${task.name}/source/episode.mcap
     params:
@@ -129,20 +151,22 @@ stages:
   generate_demos:
     cmd: python -m stages.generate_demos --params params.yaml
     deps:
+      - pipeline/__init__.py
+      - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate
+      - pipeline/hoi
+      - pipeline/paths.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/skills
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
       - stages/generate_demos.py
       - stages/runner.py
-      - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
-      - pipeline/config
-      - pipeline/robot
-      - pipeline/task
-      - pipeline/sim
-      - pipeline/control
-      - pipeline/generate
-      - pipeline/skills
-      - pipeline/artifacts
       - assets/g1
       - artifacts/${task.name}/annotate_skills/skills.json
       - artifacts/${task.name}/annotate_skills/episode.mcap
@@ -173,19 +197,23 @@ stages:
     # train_dit.extra_sources; DVC tracks the selected task's episodes only (docs/hoi.md).
     cmd: python -m stages.train_dit --params params.yaml
     deps:
-      - stages/train_dit.py
-      - stages/runner.py
       - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
+      - pipeline/artifacts
       - pipeline/config
-      - pipeline/robot
-      - pipeline/task
-      - pipeline/sim
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/metrics
-      - pipeline/artifacts
+      - pipeline/paths.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
+      - stages/runner.py
+      - stages/train_dit.py
       - assets/g1
       - artifacts/${task.name}/${train_dit.source_stage}/episodes
     params:

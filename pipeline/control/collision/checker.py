@@ -215,7 +215,8 @@ class CollisionChecker:
         rs = self.spheres.robot
         radius = np.maximum(rs.radii[:, None] - self.shrinkage, 0.0).astype(np.float32)  # (S, targets)
         best, sphere, other = self.world.distances(c, centre, radius, allowed, self.world_pose, self.plane_pose)
-        self_d, self_s, self_o = self.self_pairs.distances(c, centre)
+        # A self pair only matters where it beats the world's least distance.
+        self_d, self_s, self_o = self.self_pairs.distances(c, centre, limit=best)
         better = self_d < best
         best[better], sphere[better] = self_d[better], self_s[better]
         other[better] = self.model.ngeom + rs.body[self_o[better]]

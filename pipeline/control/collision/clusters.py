@@ -21,7 +21,7 @@ class Clusters:
         members = []
         for b in np.unique(spheres.body):
             self.of_body[int(b)] = []
-            for group in _split(np.flatnonzero(spheres.body == b), spheres.centres):
+            for group in split(np.flatnonzero(spheres.body == b), spheres.centres):
                 self.of_body[int(b)].append(len(members))
                 members.append(np.resize(group, GROUP))  # pad by repeating: same minimum
         self.members = np.array(members, dtype=np.intp)  # (K, GROUP) sphere ids
@@ -37,11 +37,13 @@ class Clusters:
         return c[:, self.members].mean(axis=2)
 
 
-def _split(idx: np.ndarray, centres: np.ndarray) -> list[np.ndarray]:
-    if len(idx) <= GROUP:
+def split(idx: np.ndarray, centres: np.ndarray, size: int = GROUP) -> list[np.ndarray]:
+    """``idx`` split by median cuts of ``centres[idx]`` along the longest axis into groups of
+    at most ``size``."""
+    if len(idx) <= size:
         return [idx]
     pts = centres[idx]
     axis = int(np.argmax(np.ptp(pts, axis=0)))
     order = idx[np.argsort(pts[:, axis], kind="stable")]
     half = len(order) // 2
-    return _split(order[:half], centres) + _split(order[half:], centres)
+    return split(order[:half], centres, size) + split(order[half:], centres, size)

@@ -13,7 +13,8 @@ replaying its controls gives physics throughput.
 ``efficiency`` = generation's simulated seconds per wall second / the bare controller's
 real-time factor (1.0: planning, IK, collision checks and recording cost nothing);
 ``efficiency_cpu`` is the same ratio in process CPU time, which other jobs on the machine do
-not skew.
+not skew. Each accepted trial and its replay are one pair (``benchmarks/paired.py``):
+``efficiency_paired`` is the median over those pairs with its IQR and the number of pairs.
 Writes benchmarks/results/generate.json.
 
     python benchmarks/generate.py [--tasks box_lift,push_button] [--trials 10] [--profile default]
@@ -35,6 +36,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
+from benchmarks.paired import summarize_pairs  # noqa: E402
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.artifacts.mcap_episode import read_episode  # noqa: E402
 from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
@@ -72,7 +74,8 @@ class BareController:
                        "raw_wall_s": 0.0}  # fmt: skip
         self.status: list[str] = []
 
-    def replay(self, path: Path) -> None:
+    def replay(self, path: Path) -> tuple[float, float, float]:
+        """Replay one accepted trial: its (simulated s, wall s, CPU s)."""
         env, controller, cfg, tot = self.env, self.controller, self.cfg, self.totals
         ctrls: list[np.ndarray] = []
         controller.on_tick[:] = [lambda e: ctrls.append(e.data.ctrl.copy())]
@@ -92,9 +95,10 @@ class BareController:
             result = controller.act(action, dt)
             if not result.ok:  # open loop, a replay may end early; its time still counts
                 break
-        tot["wall_s"] += time.perf_counter() - w0
-        tot["cpu_s"] += time.process_time() - c0
-        tot["sim_s"] += env.time - t0
+        wall, cpu, sim = time.perf_counter() - w0, time.process_time() - c0, env.time - t0
+        tot["wall_s"] += wall
+        tot["cpu_s"] += cpu
+        tot["sim_s"] += sim
         self.status.append(result.status if result is not None else "empty")
         data = mujoco.MjData(env.model)
         mujoco.mj_copyData(data, env.model, start)
@@ -107,6 +111,7 @@ class BareController:
         tot["raw_sim_s"] += len(ctrls) * per_tick * env.model.opt.timestep
         tot["episodes"] += 1
         controller.on_tick.clear()
+        return sim, wall, cpu
 
     def summary(self) -> dict:
         t = self.totals
@@ -132,14 +137,21 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     # generation's own overhead on a machine that other jobs share (measured three replays after
     # all trials, one run's box_lift_floor came out at 0.73 and the next at 0.81).
     results, trial_wall, trial_cpu, wall0 = [], 0.0, 0.0, time.perf_counter()
+    pairs: dict[str, list[float]] = {"gen": [], "bare": [], "gen_cpu": [], "bare_cpu": []}
     for i in tqdm(range(trials), desc=f"benchmark {task}", unit="trial"):
         w, c = time.perf_counter(), time.process_time()
         r = run_one(runner, out, i, cfg.generate_demos.keep_rejected)
-        trial_wall += time.perf_counter() - w
-        trial_cpu += time.process_time() - c
+        wall, cpu = time.perf_counter() - w, time.process_time() - c
+        trial_wall += wall
+        trial_cpu += cpu
         results.append(r)
         if r.accepted:
-            bare.replay(trial_mcap(out, i))
+            sim, bare_wall, bare_cpu = bare.replay(trial_mcap(out, i))
+            if sim > 0:
+                pairs["gen"].append(r.sim_s / wall)
+                pairs["gen_cpu"].append(r.sim_s / cpu)
+                pairs["bare"].append(sim / bare_wall)
+                pairs["bare_cpu"].append(sim / bare_cpu)
     wall = time.perf_counter() - wall0
     base = bare.summary()
     accepted = sum(r.accepted for r in results)
@@ -151,6 +163,7 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
             failures[r.reason] = failures.get(r.reason, 0) + 1
     gen_rtf = sim_s / trial_wall
     gen_cpu_rtf = sim_s / trial_cpu  # the trials' own process time (no runner construction)
+    paired = summarize_pairs(pairs["gen"], pairs["bare"], pairs["gen_cpu"], pairs["bare_cpu"])
     return {
         "trials": len(results),
         "accepted": accepted,
@@ -159,6 +172,12 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
         "physics_share": physics / trial_wall,
         "efficiency": gen_rtf / base["rtf"] if base["rtf"] else None,
         "efficiency_cpu": gen_cpu_rtf / base["cpu_rtf"] if base["cpu_rtf"] else None,
+        # per accepted trial: its real-time factor / its bare replay's (median, IQR, pairs)
+        "efficiency_paired": paired["ratio"],
+        "efficiency_paired_iqr": paired["ratio_iqr"],
+        "efficiency_paired_cpu": paired.get("ratio_cpu"),
+        "efficiency_paired_cpu_iqr": paired.get("ratio_cpu_iqr"),
+        "paired_trials": paired["blocks"],
         "generation_rtf": gen_rtf,
         "sim_s_per_trial": sim_s / len(results),
         "wall_s_per_trial": trial_wall / len(results),
@@ -191,7 +210,8 @@ def main() -> None:
             else:
                 print(f"{task:24s} {r['accepted']:3d}/{r['trials']:<3d} success {r['success_rate']:.0%}  "
                       f"{r['demos_per_cpu_min']:.1f} demos/CPU-min  physics {r['physics_share']:.0%}  "
-                      f"efficiency {r['efficiency']:.2f} (CPU {r['efficiency_cpu']:.2f})  "
+                      f"efficiency {r['efficiency']:.2f} (CPU {r['efficiency_cpu']:.2f}; paired "
+                      f"{r['efficiency_paired']}, IQR {r['efficiency_paired_iqr']}, {r['paired_trials']} pairs)  "
                       f"({r['failures']})")  # fmt: skip
     ok = [r for r in tasks.values() if "error" not in r]
     summary = {
@@ -199,6 +219,7 @@ def main() -> None:
         "min_success_rate": min((r["success_rate"] for r in ok), default=None),
         "min_efficiency": min((r["efficiency"] for r in ok), default=None),
         "min_efficiency_cpu": min((r["efficiency_cpu"] for r in ok), default=None),
+        "min_efficiency_paired": min((r["efficiency_paired"] for r in ok if r["efficiency_paired"]), default=None),
         "targets": {"success_rate": 0.8, "efficiency": 0.75},
     }
     path = write_result(args.out, {"benchmark": "generate", "profile": args.profile, "trials": args.trials,

@@ -3,8 +3,10 @@
 Each seed randomizes what a real run varies: initial joint perturbation, commanded speed
 (+-20 %), floor friction (+-20 %, floor and soles: MuJoCo uses the larger of a pair) and push
 time and direction. A fall is any robot body but the feet touching the floor, or the pelvis
-below 0.3 m. The controlled real-time factor is compared with raw ``mj_step`` replaying the same
-controls on the same model in the same run. Writes benchmarks/results/locomotion.json.
+below 0.3 m. Each episode is paired with raw ``mj_step`` replaying its controls (and pushes)
+from its initial state on the same model right after it (``benchmarks/paired.py``): the
+controlled/raw real-time factor ratio is the median over episodes, with its IQR.
+Writes benchmarks/results/locomotion.json.
 
     python benchmarks/locomotion.py [--seeds 20] [--first-seed 0] [--scripts walk_0.25,turn_90] [--control-hz 250]
         [KEY=VALUE ...]
@@ -27,6 +29,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
+from benchmarks.paired import summarize_pairs  # noqa: E402
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
@@ -82,7 +85,10 @@ class Episode:
     min_pelvis: float
     sim_s: float
     wall_s: float
+    cpu_s: float
     physics_s: float
+    raw_wall_s: float  # raw mj_step replaying the episode's controls
+    raw_cpu_s: float
     timing: dict[str, float] = field(default_factory=dict)
     replans: int = 0
     box_held: bool | None = None
@@ -121,7 +127,7 @@ def place_box_in_hands(env: SimEnv, arms: np.ndarray) -> None:
     mujoco.mj_forward(m, d)
 
 
-def run_episode(cfg, env: SimEnv, ctl: LocomotionController, script: Script, seed: int, ctrl_log=None):
+def run_episode(cfg, env: SimEnv, ctl: LocomotionController, script: Script, seed: int):
     rng = np.random.default_rng(seed)
     m, d, r = env.model, env.data, env.scene.robot
     env.reset(seed)
@@ -154,7 +160,10 @@ def run_episode(cfg, env: SimEnv, ctl: LocomotionController, script: Script, see
     start_xy, start_yaw = base_xy(d, r), base_yaw(d, r)
     total = duration + SETTLE_S
     min_pelvis, physics_s = np.inf, 0.0
-    t_wall = time.perf_counter()
+    start = mujoco.MjData(m)
+    mujoco.mj_copyData(start, m, d)
+    log = []  # (ctrl, base force) per control tick, for the raw replay
+    t_wall, t_cpu = time.perf_counter(), time.process_time()
     while d.time < total and not ctl.status.fell:
         t = d.time
         cmd = np.array([*(vel if t < duration else np.zeros(3)), WALK_HEIGHT])
@@ -170,10 +179,10 @@ def run_episode(cfg, env: SimEnv, ctl: LocomotionController, script: Script, see
         tp = time.perf_counter()
         env.step(ctrl, n=n_sub)
         physics_s += time.perf_counter() - tp
-        if ctrl_log is not None:
-            ctrl_log.append(ctrl.copy())
+        log.append((ctrl.copy(), d.xfrc_applied[r.base_body].copy()))
         min_pelvis = min(min_pelvis, float(d.qpos[r.base_qpos_adr + 2]))
-    wall = time.perf_counter() - t_wall
+    wall, cpu = time.perf_counter() - t_wall, time.process_time() - t_cpu
+    raw_wall, raw_cpu = raw_replay(env, start, log, n_sub)  # same friction: before it is restored
     st = ctl.status
     # Commanded path: the heading turns with the commanded yaw rate.
     yaw_cmd = vel[2] * duration
@@ -203,7 +212,10 @@ def run_episode(cfg, env: SimEnv, ctl: LocomotionController, script: Script, see
         min_pelvis=min_pelvis,
         sim_s=float(d.time),
         wall_s=wall,
+        cpu_s=cpu,
         physics_s=physics_s,
+        raw_wall_s=raw_wall,
+        raw_cpu_s=raw_cpu,
         timing=dict(st.timing_s),
         replans=st.replans,
         box_held=box_held,
@@ -224,20 +236,18 @@ def _squat(t: float, lowest: float) -> tuple[float, float]:
     return (lowest, 0.52) if down else (WALK_HEIGHT, 0.0)
 
 
-def raw_rtf(env: SimEnv, ctrls: list[np.ndarray], initial_qpos: np.ndarray, n_sub: int, hz: int) -> float:
-    """Bare mj_step on the same model replaying an episode's controls."""
+def raw_replay(env: SimEnv, start: mujoco.MjData, log, n_sub: int) -> tuple[float, float]:
+    """Bare mj_step on the same model replaying an episode's controls and pushes from its
+    initial state: (wall s, CPU s) for the same simulated time."""
     m, d = env.model, mujoco.MjData(env.model)
-    best = 0.0
-    for _ in range(3):
-        mujoco.mj_resetData(m, d)
-        d.qpos[:] = initial_qpos
-        mujoco.mj_forward(m, d)
-        t0 = time.perf_counter()
-        for c in ctrls:
-            d.ctrl[:] = c
-            mujoco.mj_step(m, d, nstep=n_sub)
-        best = max(best, len(ctrls) * n_sub / (time.perf_counter() - t0))
-    return best / hz
+    mujoco.mj_copyData(d, m, start)
+    base = env.scene.robot.base_body
+    w0, c0 = time.perf_counter(), time.process_time()
+    for ctrl, force in log:
+        d.ctrl[:] = ctrl
+        d.xfrc_applied[base] = force
+        mujoco.mj_step(m, d, nstep=n_sub)
+    return time.perf_counter() - w0, time.process_time() - c0
 
 
 def summarize(script: Script, episodes: list[Episode], first_seed: int = 0) -> dict:
@@ -254,7 +264,18 @@ def summarize(script: Script, episodes: list[Episode], first_seed: int = 0) -> d
         "min_pelvis_height": float(np.min([e.min_pelvis for e in episodes])),
         "failures": {str(first_seed + i): e.fall_reason for i, e in enumerate(episodes) if not e.success},
         "controlled_rtf": sum(e.sim_s for e in episodes) / sum(e.wall_s for e in episodes),
+        "controlled_over_raw": _paired(episodes)["ratio"],
     }
+
+
+def _paired(episodes: list[Episode]) -> dict:
+    """Per episode: controlled real-time factor vs its raw replay's (same simulated time)."""
+    return summarize_pairs(
+        [e.sim_s / e.wall_s for e in episodes],
+        [e.sim_s / e.raw_wall_s for e in episodes],
+        [e.sim_s / e.cpu_s for e in episodes],
+        [e.sim_s / e.raw_cpu_s for e in episodes],
+    )
 
 
 def main() -> int:
@@ -274,7 +295,7 @@ def main() -> int:
         parser.error(f"unknown scripts {sorted(unknown)}")
     scripts = [s for s in SCRIPTS if s.name in wanted]
     setups = {}
-    results, all_eps, raw = {}, [], None
+    results, all_eps = {}, []
     for script in scripts:
         if script.scene not in setups:
             scene = build_scene(cfg.robot, floor_task(cfg.task, script.scene == "box"), cfg.sim)
@@ -286,11 +307,7 @@ def main() -> int:
         env, ctl = setups[script.scene]
         episodes = []
         for seed in range(args.first_seed, args.first_seed + args.seeds):
-            log = [] if raw is None and script.scene == "floor" else None
-            episodes.append(run_episode(cfg, env, ctl, script, seed, log))
-            if log is not None:
-                n_sub = max(1, round(cfg.sim.physics_hz * ctl.dt))
-                raw = raw_rtf(env, log, env.initial_qpos, n_sub, cfg.sim.physics_hz)
+            episodes.append(run_episode(cfg, env, ctl, script, seed))
         results[script.name] = summarize(script, episodes, args.first_seed)
         all_eps += episodes
         print(f"{script.name}: {json.dumps(results[script.name])}", flush=True)
@@ -299,10 +316,17 @@ def main() -> int:
     timing["physics"] = sum(e.physics_s for e in all_eps) / sim_s
     timing["total"] = sum(e.wall_s for e in all_eps) / sim_s
     ctl_hz = round(1.0 / next(iter(setups.values()))[1].dt)
+    pairs = _paired(all_eps)
     out = {
         "scripts": results,
         "controlled_rtf": sim_s / sum(e.wall_s for e in all_eps),
-        "raw_rtf": raw,
+        "raw_rtf": pairs["baseline"]["per_s"],
+        # controlled / raw real-time factor per episode: median, IQR, episodes
+        "controlled_over_raw": pairs["ratio"],
+        "controlled_over_raw_iqr": pairs["ratio_iqr"],
+        "controlled_over_raw_cpu": pairs["ratio_cpu"],
+        "controlled_over_raw_cpu_iqr": pairs["ratio_cpu_iqr"],
+        "paired_episodes": pairs["blocks"],
         "timing_s_per_sim_s": timing,
         "replans_per_sim_s": sum(e.replans for e in all_eps) / sim_s,
         "control_hz": ctl_hz,
@@ -313,7 +337,8 @@ def main() -> int:
         "randomization": {"joint_noise_rad": JOINT_NOISE, "speed": 0.2, "friction": 0.2, "push": PUSH},
     }
     write_result(args.out, out)
-    print(json.dumps({k: out[k] for k in ("controlled_rtf", "raw_rtf", "timing_s_per_sim_s")}, indent=2))
+    keys = ("controlled_rtf", "raw_rtf", "controlled_over_raw", "controlled_over_raw_iqr", "timing_s_per_sim_s")
+    print(json.dumps({k: out[k] for k in keys}, indent=2))
     return 0
 
 

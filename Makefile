@@ -10,7 +10,7 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 export HF_HUB_OFFLINE := 1
 export TOKENIZERS_PARALLELISM := false
 
-.PHONY: setup system deps model repro test test-fast lint format params bench lock clean
+.PHONY: setup system deps model repro test test-fast lint format params bench bench-all lock clean
 
 setup: system deps model
 
@@ -50,6 +50,10 @@ params: deps
 
 bench: setup
 	$(PY) benchmarks/sim_step.py
+
+# Every committed benchmark result on the current code (about an hour; see benchmarks/README.md).
+bench-all: setup
+	PY=$(PY) benchmarks/run_all.sh
 
 # Re-resolve the pins after editing requirements.in (in a scratch venv, then freeze).
 lock:

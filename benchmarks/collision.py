@@ -8,8 +8,9 @@ configuration, any contact involving the robot except those the checker allows (
 floor). A false negative is a MuJoCo contact the spheres miss; a false positive a sphere
 overlap without a MuJoCo contact (expected near contact: the spheres are inflated by the
 margin; the benchmark reports MuJoCo's distance of the flagged pair). A check is one whole
-robot configuration against the scene, forward kinematics included. Writes
-benchmarks/results/collision.json.
+robot configuration against the scene, forward kinematics and self-collision included; rates
+are single-threaded, in wall time and in process CPU time (what other jobs on a shared machine
+disturb least). Writes benchmarks/results/collision.json.
 
     python benchmarks/collision.py [--tasks box_lift,push_button] [--configs 20000]
 """
@@ -159,33 +160,44 @@ def false_positive_clearance(model, data, qpos, result, idx, checker, limit: int
 
 
 def throughput(checker, qpos: np.ndarray) -> dict:
-    """Best-of-REPEATS checks/s of the whole batch, and a breakdown of one pass."""
-    best = 0.0
+    """Best-of-REPEATS checks/s of the whole batch (wall and process CPU time: other jobs on a
+    shared machine slow the first, hardly the second), and a breakdown of one pass in CPU time."""
+    best, best_cpu = 0.0, 0.0
     for _ in range(REPEATS):
-        t0 = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         checker.check(qpos)
-        best = max(best, len(qpos) / (time.perf_counter() - t0))
+        best = max(best, len(qpos) / (time.perf_counter() - w0))
+        best_cpu = max(best_cpu, len(qpos) / (time.process_time() - c0))
     block = qpos[:4096]
-    t0 = time.perf_counter()
+    clock = time.process_time
+    t0 = clock()
     checker.fk.forward(block)
-    t_fk = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_fk = clock() - t0
+    t0 = clock()
     c = checker.sphere_centres(block)
-    t_centres = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    checker.self_pairs.distances(c, checker.clusters.centres(c))
-    t_self = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_centres = clock() - t0
+    # The check's own order: world (clusters first), then self pairs bounded by the world's
+    # least distance.
+    t0 = clock()
+    centre = checker.clusters.centres(c)
+    radius = np.maximum(checker.spheres.robot.radii[:, None] - checker.shrinkage, 0.0).astype(np.float32)
+    world, _, _ = checker.world.distances(c, centre, radius, checker.allowed, checker.world_pose, checker.plane_pose)
+    t_world = clock() - t0
+    t0 = clock()
+    checker.self_pairs.distances(c, centre, limit=world)
+    t_self = clock() - t0
+    t0 = clock()
     checker.check(block)
-    t_all = time.perf_counter() - t0
+    t_all = clock() - t0
     us = 1e6 / len(block)
     return {
         "checks_per_s": best,
-        "breakdown_us_per_check": {
+        "checks_per_cpu_s": best_cpu,
+        "breakdown_cpu_us_per_check": {
             "forward_kinematics": t_fk * us,
             "sphere_centres": (t_centres - t_fk) * us,
+            "clusters_world_and_floor": t_world * us,
             "self_collision": t_self * us,
-            "world_and_floor": (t_all - t_centres - t_self) * us,
             "total": t_all * us,
         },
     }
@@ -251,6 +263,7 @@ def main() -> int:
         "false_positive_rate": sum(t["false_positives"] for t in tasks.values())
         / max(1, sum(round(t["configs"] * (1 - t["mujoco_colliding_share"])) for t in tasks.values())),
         "checks_per_s": min(t["checks_per_s"] for t in tasks.values()),
+        "checks_per_cpu_s": min(t["checks_per_cpu_s"] for t in tasks.values()),
         "margin_m": cfg.margin,
         "tasks": tasks,
         "single_thread": True,

@@ -2,11 +2,14 @@
 size), measured in the same run on the project's episodes (generate_demos by default: the
 HumanoidMimicGen demos simulated in MuJoCo): key-action compression and reconstruction error
 on every episode, generation wall time per second of motion (interpolation to the control
-rate included) and held-out MPJPE of both models. Writes benchmarks/results/dit.json.
+rate included; the two models generate each held-out episode back to back, alternating which
+goes first, and the key-vs-dense speedup is the median over episodes with its IQR) and
+held-out MPJPE of both models. Writes benchmarks/results/dit.json.
 
     python -m stages.generate_demos task=box_lift       # the episodes it reads
-    python benchmarks/dit.py [--profile default] [--steps 1000] [--stage generate_demos]
+    python benchmarks/dit.py [--profile default] [--steps 2000] [--stage generate_demos]
                              [--tasks box_lift push_button]   # default: every task with episodes
+                             [--artifacts-root artifacts]
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
+from benchmarks.paired import summarize_pairs  # noqa: E402
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
@@ -67,25 +71,47 @@ def _model(tc, corpus, keyactions, steps: int, seed: int, window=None):
     return gen, len(samples), result
 
 
-def _generate(gen, tc, corpus, keyactions, seed: int) -> dict:
-    wall, motion_s, errors = 0.0, 0.0, []
-    for name, td in corpus.items():
+def _generate_paired(models: dict, tc, corpus, seed: int) -> tuple[dict, dict]:
+    """Held-out generation with both models, interleaved per episode (key then dense, then
+    dense then key, ...: ``benchmarks/paired.py``'s blocks): per model the wall time per second
+    of motion and MPJPE, and the paired key-vs-dense speedup (median over episodes, IQR)."""
+    acc = {name: {"wall": 0.0, "motion_s": 0.0, "errors": []} for name in models}
+    rates: dict[str, list[float]] = {name: [] for name in models}
+    cpu_rates: dict[str, list[float]] = {name: [] for name in models}
+    names = list(models)
+    block = 0
+    for task, td in corpus.items():
         # What retrieval-initialised sampling retrieves from (the stage's training keys).
-        train_keys = (
-            [key_sequence(s, keyactions, tc.window.keys) for s in td.train] if tc.sampling.init == "retrieval" else []
-        )
+        train_keys = {
+            name: [key_sequence(s, ka, tc.window.keys) for s in td.train] if tc.sampling.init == "retrieval" else []
+            for name, (_, ka) in models.items()
+        }
         for j, (gt, meta) in enumerate(zip(td.held_out, td.held_out_meta, strict=True)):
-            gt_keys = key_sequence(gt, keyactions, tc.window.keys)
-            q = query_from_keys(gt_keys, name, td.prompts[0], tc.window.waypoint_every)
-            t0 = time.perf_counter()
-            init = retrieved_keys(train_keys, q, tc.sampling.retrieval_key_count_weight) if train_keys else None
-            _, dense = gen.generate_dense(q, tc.sampling, seed + j, tc.keyactions.contact_mode, init)
-            wall += time.perf_counter() - t0
-            motion_s += dense.t[-1] - dense.t[0]
             kin = Kinematics(td.scene, meta.extra.get("layout"), td.bodies.object_body)
-            al = interpolate(dense, time_aligned(dense.t, gt.t))
-            errors.append(mpjpe_mm(kin.robot_body_positions(al), kin.robot_body_positions(gt)))
-    return {"wall_s_per_motion_s": wall / motion_s, "mpjpe_mm": float(np.mean(errors)), "motion_s": motion_s}
+            for name in names if block % 2 == 0 else names[::-1]:
+                gen, keyactions = models[name]
+                gt_keys = key_sequence(gt, keyactions, tc.window.keys)
+                q = query_from_keys(gt_keys, task, td.prompts[0], tc.window.waypoint_every)
+                t0, c0 = time.perf_counter(), time.process_time()
+                keys = train_keys[name]
+                init = retrieved_keys(keys, q, tc.sampling.retrieval_key_count_weight) if keys else None
+                _, dense = gen.generate_dense(q, tc.sampling, seed + j, tc.keyactions.contact_mode, init)
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                motion = dense.t[-1] - dense.t[0]
+                a = acc[name]
+                a["wall"] += wall
+                a["motion_s"] += motion
+                rates[name].append(motion / wall)
+                cpu_rates[name].append(motion / cpu)
+                al = interpolate(dense, time_aligned(dense.t, gt.t))
+                a["errors"].append(mpjpe_mm(kin.robot_body_positions(al), kin.robot_body_positions(gt)))
+            block += 1
+    out = {}
+    for name, a in acc.items():
+        out[name] = {"wall_s_per_motion_s": a["wall"] / a["motion_s"], "mpjpe_mm": float(np.mean(a["errors"])),
+                     "motion_s": a["motion_s"]}  # fmt: skip
+    key, dense = names
+    return out, summarize_pairs(rates[key], rates[dense], cpu_rates[key], cpu_rates[dense])
 
 
 def available_tasks(root: Path, stage: str) -> list[str]:
@@ -104,12 +130,13 @@ def main() -> int:
     parser.add_argument("--steps", type=int, default=2000, help="training steps of each model")
     parser.add_argument("--stage", default="generate_demos", help="the stage whose episodes are read")
     parser.add_argument("--tasks", nargs="+", default=None, help="tasks (default: every task with episodes)")
+    parser.add_argument("--artifacts-root", default=None, help="where the episodes are (default: the config's)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "dit.json"))
     args = parser.parse_args()
     torch.set_num_threads(1)
     cfg = validate(compose([f"profile={args.profile}"]), "conf/")
     tc = cfg.train_dit
-    root = ROOT / cfg.artifacts_root
+    root = ROOT / (args.artifacts_root or cfg.artifacts_root)
     tasks = args.tasks or available_tasks(root, args.stage)
     if not tasks:
         print(f"no {args.stage} episodes under {root}; run `python -m stages.{args.stage}` first", file=sys.stderr)
@@ -131,8 +158,9 @@ def main() -> int:
     # ~K/2 times the key model's data (and memory) without adding motion it has not seen.
     dense_window = dataclasses.replace(tc.window, train_stride=0)
     dense_gen, dense_windows, dense_train = _model(tc, corpus, dense_cfg, args.steps, cfg.seed, dense_window)
-    key = _generate(key_gen, tc, corpus, tc.keyactions, cfg.seed)
-    dense = _generate(dense_gen, tc, corpus, dense_cfg, cfg.seed)
+    models = {"key": (key_gen, tc.keyactions), "dense": (dense_gen, dense_cfg)}
+    gen_out, pairs = _generate_paired(models, tc, corpus, cfg.seed)
+    key, dense = gen_out["key"], gen_out["dense"]
     result = {
         "data": (
             f"{args.stage} episodes of tasks {sorted(corpus)} (MuJoCo-simulated; "
@@ -144,6 +172,12 @@ def main() -> int:
         "compression_ratio": float(np.mean(ratios)),
         "recon_mpjpe_mm": float(np.mean(recon)),
         "speedup_vs_dense": dense["wall_s_per_motion_s"] / key["wall_s_per_motion_s"],
+        # per held-out episode, key and dense generated back to back: median, IQR, episodes
+        "speedup_vs_dense_paired": pairs["ratio"],
+        "speedup_vs_dense_paired_iqr": pairs["ratio_iqr"],
+        "speedup_vs_dense_paired_cpu": pairs["ratio_cpu"],
+        "speedup_vs_dense_paired_cpu_iqr": pairs["ratio_cpu_iqr"],
+        "paired_episodes": pairs["blocks"],
         "key_model": {**key, "train_windows": key_windows, "final_loss": key_train.losses[-1][1]},
         "dense_model": {**dense, "train_windows": dense_windows, "final_loss": dense_train.losses[-1][1]},
         "model": dataclasses.asdict(tc.model),
@@ -155,7 +189,8 @@ def main() -> int:
         "runtime": {"torch": torch.__version__, "threads": 1},
     }
     write_result(args.out, result)
-    print(json.dumps({k: result[k] for k in ("compression_ratio", "recon_mpjpe_mm", "speedup_vs_dense")}))
+    keys = ("compression_ratio", "recon_mpjpe_mm", "speedup_vs_dense", "speedup_vs_dense_paired_iqr")
+    print(json.dumps({k: result[k] for k in keys}))
     return 0
 
 

@@ -67,11 +67,16 @@ def summarize_pairs(
     return out
 
 
+def _clocks() -> tuple[float, float]:
+    return time.perf_counter(), time.process_time()
+
+
 def _timed(fn: Callable[[], object], work: float) -> tuple[float, float]:
     """(work per wall second, work per CPU second) of one block."""
-    w0, c0 = time.perf_counter(), time.process_time()
+    w0, c0 = _clocks()
     done = fn()
-    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+    w1, c1 = _clocks()
+    wall, cpu = w1 - w0, c1 - c0
     amount = float(done) if isinstance(done, int | float) and not isinstance(done, bool) else work
     return amount / wall, amount / max(cpu, 1e-9)
 

@@ -20,6 +20,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("pipeline", "stages", "benchmarks")  # the project's own top-level packages
+# Bookkeeping that writes results but times nothing: editing it leaves results fresh.
+UNTIMED = ("benchmarks/provenance.py", "benchmarks/report.py")
 _DOTTED = re.compile(rf"^(?:{'|'.join(PACKAGES)})(?:\.\w+)+$")
 
 
@@ -39,19 +41,22 @@ def _package(path: Path, root: Path) -> list[str]:
     return list(path.relative_to(root).parts[:-1])
 
 
-@cache
 def _imports(path: Path, root: Path) -> tuple[str, ...]:
     """Module names ``path`` may import: its import statements (relative ones resolved), each
     ``from X import Y`` as both ``X`` and ``X.Y``, and dotted project names in strings."""
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    pkg = _package(path, root)
+    return _parse(path.read_text(encoding="utf-8"), tuple(_package(path, root)))
+
+
+@cache
+def _parse(text: str, pkg: tuple[str, ...]) -> tuple[str, ...]:
+    tree = ast.parse(text)
     out: list[str] = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             out += [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             if node.level:
-                base = pkg[: len(pkg) - node.level + 1] if node.level > 1 else pkg
+                base = list(pkg[: len(pkg) - node.level + 1])
                 mod = ".".join([*base, *(node.module.split(".") if node.module else [])])
             else:
                 mod = node.module or ""
@@ -79,7 +84,7 @@ def code_files(script: str | Path, root: Path = ROOT) -> list[Path]:
                 found = module_file(".".join(parts[:i]), root)
                 if found is not None and found not in seen:
                     todo.append(found)
-    return sorted(seen)
+    return sorted(p for p in seen if p.relative_to(root).as_posix() not in UNTIMED)
 
 
 def fingerprint(script: str | Path, root: Path = ROOT) -> str:

@@ -32,6 +32,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         object_speed=ac.object_speed,
     )  # fmt: skip
     doc = annotate(episode, scene, params, dict(ac.overrides), str(src), ac.object_speed)
+    doc["episode"] = src.relative_to(paths.root).as_posix()  # not where this checkout is: it is hashed
     t = episode.streams["/state/qpos"].t
     for skill in doc["skills"]:
         for key in BOUNDARIES:

@@ -23,6 +23,7 @@ from pipeline.artifacts.skills_file import read_skills
 from pipeline.config.schema import RootConfig
 from pipeline.errors import HoiforgeError
 from pipeline.generate.adapt import plans_from_skills
+from pipeline.generate.config import shaping_settings
 from pipeline.generate.dataset import write_dataset
 from pipeline.generate.run import config_digest, prepare_trials_dir, run_trials, select_accepted, trial_mcap
 from pipeline.generate.trial import REASONS, TrialRunner
@@ -30,9 +31,6 @@ from pipeline.sim.env import SimEnv
 from pipeline.sim.scene import build_scene
 from pipeline.skills.dag import build_dag
 from stages.runner import run_stage
-
-# What shapes a trial (a change restarts generation); counts and parallelism do not.
-NOT_SHAPING = ("num_demos", "max_trials", "num_workers", "shard", "num_shards", "render", "keep_rejected")
 
 
 def make_env(cfg: RootConfig) -> SimEnv:
@@ -63,7 +61,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     gen, out = cfg.generate_demos, paths.generate_demos
     skills = require_file(paths.annotate_skills.skills, "skills.json (run annotate_skills)")
     source = require_file(paths.annotate_skills.episode, "annotated source demo (run annotate_skills)")
-    shaping = {k: v for k, v in dataclasses.asdict(gen).items() if k not in NOT_SHAPING}
+    shaping = shaping_settings(gen)
     full = OmegaConf.to_container(OmegaConf.structured(cfg))
     model_hash = build_scene(cfg.robot, cfg.task, cfg.sim).model_hash
     skills_hash = hashlib.sha256(skills.read_bytes()).hexdigest()

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.compose import compose, load_params
+from pipeline.config.record import recorded_config
 from pipeline.config.schema import RootConfig
 from pipeline.config.validate import validate
 from pipeline.errors import HoiforgeError
@@ -41,11 +42,9 @@ HYDRA_FLAGS = (
 
 
 def stage_params(cfg: RootConfig, keys: tuple[str, ...]) -> dict:
-    """The part of the config a stage reads (its dvc.yaml ``params``), for artifact metadata."""
-    from omegaconf import OmegaConf
-
-    full = OmegaConf.to_container(OmegaConf.structured(cfg))
-    return {k: full[k] for k in keys}
+    """The part of the config a stage reads (its dvc.yaml ``params``), for artifact metadata:
+    without ``artifacts_root`` (``pipeline.config.record``)."""
+    return recorded_config(cfg, keys)
 
 
 def fail(message: str) -> None:

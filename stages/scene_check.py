@@ -9,12 +9,12 @@ from __future__ import annotations
 import dataclasses
 import time
 
-from omegaconf import OmegaConf
 from tqdm import tqdm
 
 from pipeline.artifacts.atomic import atomic_path, write_json_atomic, write_text_atomic
 from pipeline.artifacts.mcap_episode import EpisodeWriter
 from pipeline.artifacts.paths import ArtifactPaths
+from pipeline.config.record import recorded_config
 from pipeline.config.schema import RootConfig
 from pipeline.control.pd import JointPD
 from pipeline.control.stand import run_stand
@@ -31,7 +31,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     env = SimEnv(scene)
     pd = JointPD(scene, cfg.robot.stand_gains)
     evaluator = SuccessEvaluator(scene)
-    cfg_dict = OmegaConf.to_container(OmegaConf.structured(cfg))
+    cfg_dict = recorded_config(cfg)
     episodes, plot_rows, wall, physics = [], ["episode,t,pelvis_z"], 0.0, 0.0
     with atomic_path(out.episodes) as tmp_dir:
         tmp_dir.mkdir(parents=True)

@@ -214,6 +214,9 @@ class Episode:
     Attributes:
         meta: What the episode is.
         mjcf: The scene MJCF (XML text) the episode ran in, so it can be replayed.
+        mjcf_files: Files the MJCF references by a relative name (``assets/...``), as read
+            from an episode; the writer adds the files a scene names by path itself
+            (``pipeline.artifacts.scene_files``).
         streams: Numeric streams by topic (``/state/qpos``, ``/state/qvel``, ``/state/ctrl``,
             ``/action``, ``/command``, ...).
         transforms: Body poses, or None.
@@ -227,6 +230,7 @@ class Episode:
     transforms: TransformStream | None = None
     images: dict[str, ImageStream] = field(default_factory=dict)
     events: list[Event] = field(default_factory=list)
+    mjcf_files: dict[str, bytes] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for topic in self.streams:

@@ -8,7 +8,9 @@ Layout (``docs/artifacts.md`` is the reference):
 - numeric streams (``/state/qpos``, ``/action``, ...): JSON messages ``{"t", "data"}`` with a
   JSON schema per topic; column names in the channel metadata ``names``.
 - events (``/contacts``, ``/skills``, ...): JSON messages ``{"t", "payload"}``.
-- metadata record ``hoiforge.episode`` (one JSON value per key), attachment ``scene.xml``.
+- metadata record ``hoiforge.episode`` (one JSON value per key), attachment ``scene.xml``
+  and, beside it, the files it references as ``assets/<name>`` (``scene_files``), so the
+  scene compiles from the episode alone and no path of this machine is in the file.
 
 Log time = publish time = simulation time in integer nanoseconds. JSON messages also carry
 ``t`` as a float, which the reader uses, so stream times round-trip exactly; protobuf
@@ -40,6 +42,7 @@ from mcap_protobuf.schema import build_file_descriptor_set
 from pipeline.artifacts import episode as ep
 from pipeline.artifacts.atomic import atomic_path, json_default
 from pipeline.artifacts.errors import ArtifactError, require_file
+from pipeline.artifacts.scene_files import ASSET_DIR, pack_scene, write_scene
 
 # Writers stamp this; read from the module at write time (tests patch it to fake a version).
 SCHEMA_VERSION = ep.SCHEMA_VERSION
@@ -59,6 +62,7 @@ _COMPRESSION = {
     "none": CompressionType.NONE,
 }
 _PNG_LEVEL = 1  # PNG is lossless at any level; 1 is several times faster to encode than 9
+_MEDIA_TYPES = {".stl": "model/stl", ".obj": "model/obj", ".png": "image/png"}
 
 
 def to_ns(t: float) -> int:
@@ -141,6 +145,7 @@ class EpisodeWriter:
         path: str | os.PathLike[str],
         meta: ep.EpisodeMeta,
         mjcf: str = "",
+        mjcf_files: dict[str, bytes] | None = None,
         *,
         image_format: Literal["png", "jpeg"] = "png",
         jpeg_quality: int = 90,
@@ -154,6 +159,7 @@ class EpisodeWriter:
         self.path = Path(path)
         self.meta = meta
         self.mjcf = mjcf
+        self.mjcf_files = dict(mjcf_files or {})
         self.image_format = image_format
         self.jpeg_quality = int(jpeg_quality)
         self._compression = compression
@@ -209,7 +215,12 @@ class EpisodeWriter:
             },
         )
         if self.mjcf:
-            w.add_attachment(0, 0, SCENE_ATTACHMENT, "application/xml", self.mjcf.encode())
+            xml, files = pack_scene(self.mjcf, self.mjcf_files)
+            # log/create time 0: the bytes depend on the episode only, not on when it was written
+            w.add_attachment(0, 0, SCENE_ATTACHMENT, "application/xml", xml.encode())
+            for name, data in files.items():
+                media = _MEDIA_TYPES.get(Path(name).suffix.lower(), "application/octet-stream")
+                w.add_attachment(0, 0, name, media, data)
         w.finish()
 
     def _require_open(self) -> Writer:
@@ -446,6 +457,7 @@ def write_episode(
         path,
         episode.meta,
         episode.mjcf,
+        episode.mjcf_files,
         image_format=image_format,
         jpeg_quality=jpeg_quality,
         compression=compression,
@@ -527,6 +539,41 @@ def read_episode_meta(path: str | os.PathLike[str]) -> ep.EpisodeMeta:
         return _read_meta(Path(path), reader)
 
 
+def _scene(reader: McapReader) -> tuple[str, dict[str, bytes]]:
+    mjcf, files = "", {}
+    for att in reader.iter_attachments():
+        if att.name == SCENE_ATTACHMENT:
+            mjcf = att.data.decode()
+        elif att.name.startswith(f"{ASSET_DIR}/"):
+            files[att.name] = bytes(att.data)
+    return mjcf, files
+
+
+def read_scene(path: str | os.PathLike[str]) -> tuple[str, dict[str, bytes]]:
+    """The episode's scene: ``scene.xml`` text and its files by name (``assets/...``);
+    ``("", {})`` when it has none. ``scene_files.compile_scene(*read_scene(path))`` is its
+    MuJoCo model.
+
+    Raises:
+        ArtifactError: Missing, foreign, truncated or corrupt file.
+    """
+    with _open_mcap(path) as reader:
+        return _scene(reader)
+
+
+def extract_scene(path: str | os.PathLike[str], folder: str | os.PathLike[str]) -> Path:
+    """Writes the episode's ``scene.xml`` and its files under ``folder``; returns the path of
+    ``scene.xml``, which ``mujoco.MjModel.from_xml_path`` (or MuJoCo's viewer) opens.
+
+    Raises:
+        ArtifactError: Unreadable episode, or one without a scene.
+    """
+    xml, files = read_scene(path)
+    if not xml:
+        raise ArtifactError(Path(path), f"episode has no {SCENE_ATTACHMENT!r} attachment")
+    return write_scene(folder, xml, files)
+
+
 def _stamp_ns(ts: Timestamp) -> int:
     return ts.seconds * 1_000_000_000 + ts.nanos
 
@@ -556,12 +603,9 @@ def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episod
     tf_quat: list[list[list[float]]] = []
     frames_of: dict[str, tuple[list[int], list[np.ndarray]]] = {}
     events: list[ep.Event] = []
-    mjcf = ""
     with _open_mcap(p) as reader:
         meta = _read_meta(p, reader)
-        for att in reader.iter_attachments():
-            if att.name == SCENE_ATTACHMENT:
-                mjcf = att.data.decode()
+        mjcf, mjcf_files = _scene(reader)
         for _schema, channel, message in reader.iter_messages(log_time_order=True):
             kind = channel.metadata.get(KIND_KEY)
             topic = channel.topic
@@ -605,6 +649,7 @@ def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episod
             return ep.Episode(
                 meta=meta,
                 mjcf=mjcf,
+                mjcf_files=mjcf_files,
                 streams={
                     k: ep.Stream(np.array(t), np.array(d, dtype=np.float64).reshape(len(t), -1), n)
                     for k, (n, t, d) in streams.items()

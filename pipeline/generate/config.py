@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 from omegaconf import MISSING
@@ -81,3 +82,13 @@ class GenerateConfig:
     stance_tolerance: StanceTolerance = field(default_factory=StanceTolerance)
     keep_rejected: bool = MISSING  # keep rejected trials' MCAP episodes (for debugging)
     render: RenderSettings = field(default_factory=RenderSettings)
+
+
+NOT_SHAPING = ("num_demos", "max_trials", "num_workers", "shard", "num_shards", "render", "keep_rejected")
+"""``generate_demos`` keys that do not change what a trial does (counts, parallelism, output)."""
+
+
+def shaping_settings(gen: GenerateConfig) -> dict:
+    """The generation settings that shape a trial (a change restarts generation; each trial
+    episode records them)."""
+    return {k: v for k, v in dataclasses.asdict(gen).items() if k not in NOT_SHAPING}

@@ -5,6 +5,7 @@ the calling process."""
 
 from __future__ import annotations
 
+import dataclasses
 import multiprocessing as mp
 import time
 from collections.abc import Callable
@@ -92,6 +93,7 @@ def write_dataset(
             for cam in render.cameras:
                 episode.images[cam] = ImageStream(r.times, r.images[cam], cam)
             episode.meta.extra["dataset_index"] = k
+            episode.meta.config["render"] = dataclasses.asdict(render)  # what made its frames
             write_episode(tmp_dir / Path(episode_path(k)).name, episode, image_format="jpeg")
             writer.add_episode({
                 "observation.state": r.state,

@@ -16,10 +16,11 @@ import numpy as np
 
 from pipeline.artifacts.episode import Stream
 from pipeline.artifacts.mcap_episode import EpisodeWriter
+from pipeline.config.record import recorded_config
 from pipeline.control.facade.controller import COLLIDED, FELL, TIMEOUT, UNREACHABLE, WholeBodyController
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.generate.adapt import SkillPlan, object_pose, world_stance, world_targets
-from pipeline.generate.config import GenerateConfig
+from pipeline.generate.config import GenerateConfig, shaping_settings
 from pipeline.generate.level import STALLED, Leveller, release_step, support_points
 from pipeline.generate.route import RoutePlanner
 from pipeline.generate.seeds import trial_seed
@@ -67,6 +68,10 @@ class TrialRunner:
         source_qpos: Stream | None = None,
     ):
         self.env, self.cfg, self.gen, self.dag = env, cfg, gen, dag
+        # What made each trial, for its episode's metadata (its seed and index are beside it).
+        self.recorded = recorded_config(cfg, ("task", "robot", "sim", "control")) | {
+            "generate_demos": shaping_settings(gen)
+        }
         self.state_hz = state_hz
         self.checker = checker
         self.controller = WholeBodyController(env, cfg, checker)
@@ -148,7 +153,7 @@ class TrialRunner:
         self._frozen.clear()
         env, c = self.env, self.controller
         self.evaluator.reset(env.data)
-        meta = episode_meta(env, {}, seed, extra={"stage": "generate_demos", "trial": trial})
+        meta = episode_meta(env, self.recorded, seed, extra={"stage": "generate_demos", "trial": trial})
         result = TrialResult(trial, seed, False, "")
         t0 = env.time
         with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:

@@ -18,6 +18,7 @@ import numpy as np
 from pipeline.artifacts.episode import Episode, EpisodeMeta, Stream
 from pipeline.artifacts.errors import ArtifactError
 from pipeline.artifacts.lerobot_io import open_lerobot_dataset
+from pipeline.paths import portable
 from pipeline.robot.action import ACTION_DIM, ACTION_NAMES
 from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names
 from pipeline.spatial import rotate_z, yaw_quat
@@ -75,7 +76,7 @@ def import_lerobot_episode(root: str | Path, episode_index: int, scene, meta: Ep
         xy = xy + world_lin[:2] / fps
         yaw += s[63] / fps  # base-frame yaw rate ~ world yaw rate for a near-upright base
     meta.kinematic = True
-    meta.extra |= {"source": "lerobot", "dataset": str(root), "episode_index": episode_index,
+    meta.extra |= {"source": "lerobot", "dataset": portable(root), "episode_index": episode_index,
                    "reconstructed": "base pose integrated from velocities; objects nominal"}  # fmt: skip
     ctrl = np.zeros((n, scene.model.nu))
     for side, col in (("left", 68), ("right", 69)):

@@ -14,7 +14,7 @@ import time
 import numpy as np
 import pytest
 
-from pipeline.artifacts.mcap_episode import read_episode
+from pipeline.artifacts.mcap_episode import read_episode, read_episode_meta
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.generate.run import load_results, prepare_trials_dir, run_trials, trial_mcap
 from stages import generate_demos
@@ -60,6 +60,13 @@ def test_trials_are_the_same_whatever_the_worker_count(annotated, tmp_path):
         a = read_episode(trial_mcap(dir1, i)).streams["/state/qpos"].data
         b = read_episode(trial_mcap(dir2, i)).streams["/state/qpos"].data
         assert np.array_equal(a, b)
+        # each trial records what made it: task, seed, trial index and the generation settings
+        meta = read_episode_meta(trial_mcap(dir1, i))
+        assert (meta.task, meta.seed, meta.extra["trial"]) == (TASK, one[i].seed, i)
+        assert meta.config["task"]["name"] == TASK and meta.config["generate_demos"]["motion_noise"] > 0
+        assert {"sim", "robot", "control"} <= set(meta.config) and "artifacts_root" not in meta.config
+        assert "num_workers" not in meta.config["generate_demos"]  # not what made it: same bytes
+        assert trial_mcap(dir1, i).read_bytes() == trial_mcap(dir2, i).read_bytes()
     assert any(r.accepted for r in one.values())
 
 

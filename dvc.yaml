@@ -25,6 +25,7 @@ stages:
       - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/robot
       - pipeline/sim
@@ -63,6 +64,7 @@ stages:
       - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/robot
       - pipeline/sim
@@ -95,6 +97,7 @@ stages:
       - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/robot
       - pipeline/sim
@@ -128,6 +131,7 @@ stages:
       - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/robot
       - pipeline/sim
@@ -158,6 +162,7 @@ stages:
       - pipeline/errors.py
       - pipeline/generate
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/robot
       - pipeline/sim
@@ -206,6 +211,7 @@ stages:
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/metrics
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/robot
       - pipeline/sim

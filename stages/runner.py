@@ -21,6 +21,7 @@ from pipeline.config.record import recorded_config
 from pipeline.config.schema import RootConfig
 from pipeline.config.validate import validate
 from pipeline.errors import HoiforgeError
+from pipeline.native_logs import quiet_native_logs
 from pipeline.paths import CONF_DIR, resolve
 
 StageFn = Callable[[RootConfig, ArtifactPaths], None]
@@ -55,6 +56,7 @@ def fail(message: str) -> None:
 def run_stage(name: str, fn: StageFn, argv: list[str] | None = None) -> None:
     """Entry point of ``python -m stages.<name>``."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    quiet_native_logs()
     try:
         if argv[:1] == ["--params"]:
             if len(argv) != 2:

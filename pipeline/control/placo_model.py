@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 
 from pipeline.artifacts.atomic import write_text_atomic
+from pipeline.native_logs import PLACO_ROUTINE, filtered_native_output
 from pipeline.paths import resolve
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.robot_spec import load_robot_spec
@@ -51,6 +52,9 @@ def load_placo_robot(robot: RobotConfig, humanoid: bool = True, frames: Frames |
     import placo
 
     path = str(placo_mjcf(robot, frames))
-    if humanoid:
-        return placo.HumanoidRobot(path, placo.Flags.mjcf)
-    return placo.RobotWrapper(path, placo.Flags.mjcf)
+    # placo prints the path it loads and the G1's self-collisions in the neutral pose (expected:
+    # adjacent links' meshes touch) at every load; anything else it prints still shows.
+    with filtered_native_output(PLACO_ROUTINE):
+        if humanoid:
+            return placo.HumanoidRobot(path, placo.Flags.mjcf)
+        return placo.RobotWrapper(path, placo.Flags.mjcf)

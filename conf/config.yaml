@@ -11,6 +11,7 @@ defaults:
   - annotate_skills: default
   - generate_demos: default
   - train_dit: default
+  - train_policy: default
   - profile: default  # last, so a profile overrides any stage's settings
   - _self_
   - override hydra/job_logging: stdout

@@ -15,6 +15,18 @@ train_dit:
   sampling: {ddim_steps: 5}
   train: {steps: 40, batch_size: 8, log_every: 10, checkpoint_every: 20}
   eval: {write_samples: 1}
+train_policy:
+  val_episodes: 0
+  train: {steps: 12, batch_size: 4, log_every: 2, checkpoint_every: 4, val_batches: 0}
+  policies:
+    flow: {image_size: 32, vision_channels: [16, 32], dim_model: 32, n_heads: 2, n_encoder_layers: 1,
+           n_decoder_layers: 1, dim_feedforward: 64, text_encoder: hashing, text_dim: 64}
+    groot: {image_size: 32, patch_size: 8, dim_model: 32, n_heads: 2, n_vision_layers: 1, n_backbone_layers: 1,
+            n_dit_layers: 1, text_encoder: hashing, text_dim: 64}
+    act: {dim_model: 32, dim_feedforward: 64, n_encoder_layers: 1, n_vae_encoder_layers: 1, n_heads: 2,
+          latent_dim: 8, vision_backbone: resnet18}
+    diffusion: {down_dims: [16, 32], diffusion_step_embed_dim: 16, spatial_softmax_num_keypoints: 8,
+                num_train_timesteps: 10, num_inference_steps: 2, n_groups: 4}
 generate_demos:
   num_demos: 2
   max_trials: 6

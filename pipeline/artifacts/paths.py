@@ -80,6 +80,49 @@ class TrainDitPaths:
 
 
 @dataclass(frozen=True)
+class TrainPolicyPaths:
+    """``artifacts/<task>/train_policy/``: one folder per policy choice, plus the decoded camera
+    frames every policy of the task trains from (``frame_cache/<dataset digest>/``)."""
+
+    root: Path
+
+    @property
+    def frame_cache(self) -> Path:
+        return self.root / "frame_cache"
+
+    def policy(self, name: str) -> TrainedPolicyPaths:
+        return TrainedPolicyPaths(self.root / name)
+
+
+@dataclass(frozen=True)
+class TrainedPolicyPaths:
+    root: Path
+
+    @property
+    def pretrained_model(self) -> Path:
+        """The final model, LeRobot's layout: config.json, model.safetensors, processors."""
+        return self.root / "pretrained_model"
+
+    @property
+    def best_model(self) -> Path:
+        """The model at the lowest held-out loss (same layout)."""
+        return self.root / "best_model"
+
+    @property
+    def training_state(self) -> Path:
+        """Weights, optimizer, scheduler, RNG and step of the last checkpoint (resume)."""
+        return self.root / "training_state.pt"
+
+    @property
+    def live(self) -> Path:
+        return self.root / "dvclive"
+
+    @property
+    def metrics(self) -> Path:
+        return self.root / "metrics.json"
+
+
+@dataclass(frozen=True)
 class SourcePaths:
     root: Path
 
@@ -162,6 +205,10 @@ class ArtifactPaths:
     @property
     def train_dit(self) -> TrainDitPaths:
         return TrainDitPaths(self.task_root / "train_dit")
+
+    @property
+    def train_policy(self) -> TrainPolicyPaths:
+        return TrainPolicyPaths(self.task_root / "train_policy")
 
     @property
     def source(self) -> SourcePaths:

@@ -19,6 +19,7 @@ from pipeline.config.stages import (
 )
 from pipeline.control.config import ControlConfig
 from pipeline.generate.config import GenerateConfig
+from pipeline.policy.config import TrainPolicyConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
 from pipeline.task.schema import TaskConfig
@@ -41,3 +42,4 @@ class RootConfig:
     annotate_skills: AnnotateSkillsConfig = field(default_factory=AnnotateSkillsConfig)
     generate_demos: GenerateConfig = field(default_factory=GenerateConfig)
     train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)
+    train_policy: TrainPolicyConfig = field(default_factory=TrainPolicyConfig)

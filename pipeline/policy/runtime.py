@@ -53,7 +53,9 @@ def load_policy(path: str | Path, device: str = "cpu") -> LoadedPolicy:
     from lerobot.configs.policies import PreTrainedConfig
     from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 
-    import pipeline.policy  # noqa: F401  registers flow / hoi_groot with LeRobot
+    from pipeline.policy.factory import register
+
+    register()
 
     p = Path(path)
     require_dir(p, "policy (pretrained_model/)")

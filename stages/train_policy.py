@@ -1,0 +1,106 @@
+"""train_policy: train one visuomotor policy (``train_policy.policy``: flow, groot, act or
+diffusion) on the task's LeRobot dataset (``train_policy.source_stage``, generate_demos by
+default), through LeRobot's factory, and write it in LeRobot's format.
+
+    python -m stages.train_policy task=box_lift train_policy.policy=flow
+
+Outputs (artifacts/<task>/train_policy/<policy>/): pretrained_model/ (config.json,
+model.safetensors, policy_preprocessor.json, policy_postprocessor.json + their state files),
+best_model/ (lowest held-out loss), training_state.pt (resume), dvclive/, metrics.json.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+
+import torch
+
+from pipeline.artifacts.atomic import atomic_path, write_json_atomic
+from pipeline.artifacts.lerobot_io import IMAGE_PREFIX, STATE_KEY
+from pipeline.artifacts.paths import ArtifactPaths
+from pipeline.config.schema import RootConfig
+from pipeline.errors import HoiforgeError
+from pipeline.policy.data import BatchSampler, load_policy_data
+from pipeline.policy.factory import make_config, make_policy_and_processors, policy_type
+from pipeline.policy.training import TrainSettings, train
+from pipeline.robot.action import ACTION_DIM
+from stages.runner import run_stage
+
+STATE_DIM = 70  # pipeline/robot/observation.py
+
+
+def export(policy, pre, post, path) -> None:
+    """``path`` in LeRobot's pretrained-model layout, atomically."""
+    with atomic_path(path) as tmp:
+        policy.save_pretrained(tmp)
+        pre.save_pretrained(tmp)
+        post.save_pretrained(tmp)
+
+
+def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
+    tc = cfg.train_policy
+    if tc.num_threads > 0:
+        torch.set_num_threads(tc.num_threads)
+    torch.manual_seed(cfg.seed)
+    kind = policy_type(tc.policy)
+    source = getattr(paths, tc.source_stage, None)
+    if not hasattr(source, "dataset"):
+        raise HoiforgeError(f"train_policy.source_stage: '{tc.source_stage}' writes no LeRobot dataset")
+    out = paths.train_policy.policy(tc.policy)
+    pcfg = policy_config(tc)
+    data = load_policy_data(source.dataset, [tc.camera], paths.train_policy.frame_cache, STATE_DIM, ACTION_DIM)
+    from lerobot.datasets.utils import dataset_to_policy_features
+
+    feats = dataset_to_policy_features(data.meta.features)
+    pcfg.input_features = {k: feats[k] for k in (STATE_KEY, IMAGE_PREFIX + tc.camera)}
+    policy, pre, post = make_policy_and_processors(pcfg, data.meta)
+    n_val = min(tc.val_episodes, data.num_episodes - 1)
+    n_train = data.num_episodes - n_val
+    deltas = (pcfg.observation_delta_indices, pcfg.action_delta_indices)
+    sampler = BatchSampler(data, data.frames_of(list(range(n_train))), *deltas)
+    val = BatchSampler(data, data.frames_of(list(range(n_train, data.num_episodes))), *deltas) if n_val else None
+    settings = TrainSettings(**dataclasses.asdict(tc.train))
+    fp = fingerprint(pcfg, tc, data.digest, cfg.seed, n_val)
+    result = train(policy, pre, sampler, val, settings, out.training_state, out.live, cfg.seed, fp,
+                   on_best=lambda step: export(policy, pre, post, out.best_model))  # fmt: skip
+    export(policy, pre, post, out.pretrained_model)
+    final = result.losses[-1][1] if result.losses else None
+    params = sum(p.numel() for p in policy.parameters())
+    print(f"train_policy: {tc.policy} ({kind}, {params / 1e6:.2f} M parameters), {result.steps} steps "
+          f"(resumed at {result.resumed_from}) in {result.wall_s:.0f} s, loss {final}")  # fmt: skip
+    write_json_atomic(out.metrics, {
+        "policy": tc.policy, "type": kind, "params": params,
+        "data": {"dataset": str(source.dataset.relative_to(paths.root)), "digest": data.digest,
+                 "episodes": {"train": n_train, "held_out": n_val}, "frames": len(sampler.frames)},
+        "train": {"steps": result.steps, "resumed_from": result.resumed_from, "wall_s": result.wall_s,
+                  "batch_size": tc.train.batch_size, "final_loss": final, "best_step": result.best_step,
+                  "best_val_loss": result.best_val},
+        "chunk": {"size": getattr(pcfg, "chunk_size", getattr(pcfg, "horizon", None)),
+                  "executed": pcfg.n_action_steps},
+    })  # fmt: skip
+
+
+def policy_config(tc):
+    """The LeRobot config of the chosen policy: its fields from ``train_policy.policies``, the
+    shared ``normalization``."""
+    from lerobot.configs.types import NormalizationMode
+
+    try:
+        norm = {k: NormalizationMode(v) for k, v in tc.normalization.items()}
+    except ValueError as e:
+        raise HoiforgeError(f"train_policy.normalization: {e}") from e
+    args = dict(tc.policies.get(tc.policy) or {})
+    return make_config(tc.policy, {**args, "normalization_mapping": norm})
+
+
+def fingerprint(pcfg, tc, digest: str, seed: int, n_val: int) -> str:
+    """What a training state depends on (resume refuses a state with another fingerprint)."""
+    train_keys = {k: v for k, v in dataclasses.asdict(tc.train).items() if k in ("steps", "batch_size")}
+    parts = [pcfg.type, dataclasses.asdict(pcfg), train_keys, digest, seed, n_val, tc.camera]
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+if __name__ == "__main__":
+    run_stage("train_policy", run)

@@ -30,6 +30,7 @@ def make_config(choice: str, args: dict, device: str = "cpu"):
     """The LeRobot config of ``choice`` with ``args`` (its fields) set; unknown fields and
     invalid values are one-line errors naming ``train_policy.policies.<choice>``."""
     register()
+    import lerobot.policies.factory  # noqa: F401  registers LeRobot's own policy types
     from lerobot.configs.policies import PreTrainedConfig
 
     cls = PreTrainedConfig.get_choice_class(policy_type(choice))

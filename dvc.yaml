@@ -244,3 +244,46 @@ stages:
           x: step
           y: loss
           title: train_dit training loss (x0 L1, normalized)
+  train_policy:
+    # One visuomotor policy (train_policy.policy: flow | groot | act | diffusion) on the task's
+    # LeRobot dataset, in LeRobot's format (docs/policy.md). Another choice is another output
+    # folder: `dvc exp run -S train_policy.policy=act`.
+    cmd: python -m stages.train_policy --params params.yaml
+    deps:
+      - stages/train_policy.py
+      - stages/runner.py
+      - pipeline/__init__.py
+      - pipeline/errors.py
+      - pipeline/paths.py
+      - pipeline/spatial.py
+      - pipeline/config
+      - pipeline/robot
+      - pipeline/task
+      - pipeline/sim
+      - pipeline/control
+      - pipeline/generate
+      - pipeline/hoi
+      - pipeline/policy
+      - pipeline/artifacts
+      - artifacts/${task.name}/${train_policy.source_stage}/lerobot
+    params:
+      - artifacts_root
+      - seed
+      - task.name
+      - train_policy
+    outs:
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/pretrained_model
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/best_model
+      # The training state resumes a run of the same config (fingerprint); kept across runs.
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/training_state.pt:
+          persist: true
+    metrics:
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/metrics.json:
+          cache: false
+    plots:
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/dvclive/plots/metrics/train/loss.tsv:
+          cache: false
+          persist: true
+          x: step
+          y: loss
+          title: train_policy training loss (flow / diffusion / ACT loss, normalized)

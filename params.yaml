@@ -789,6 +789,78 @@ train_dit:
     penetration_m: 0.005
     sample_seed: 0
     write_samples: 2
+train_policy:
+  policy: flow
+  source_stage: generate_demos
+  camera: ego
+  val_episodes: 5
+  num_threads: 0
+  normalization:
+    VISUAL: MEAN_STD
+    STATE: MIN_MAX
+    ACTION: MIN_MAX
+  train:
+    steps: 2500
+    batch_size: 32
+    log_every: 25
+    checkpoint_every: 250
+    val_batches: 4
+    resume: true
+  policies:
+    flow:
+      chunk_size: 16
+      n_action_steps: 8
+      image_size: 64
+      vision_channels:
+      - 16
+      - 32
+      - 64
+      dim_model: 128
+      n_heads: 4
+      n_encoder_layers: 1
+      n_decoder_layers: 3
+      dim_feedforward: 512
+      text_encoder: minilm
+      text_dim: 384
+      num_inference_steps: 4
+      optimizer_lr: 0.0003
+    groot:
+      chunk_size: 16
+      n_action_steps: 8
+      image_size: 64
+      patch_size: 8
+      dim_model: 128
+      n_heads: 4
+      n_vision_layers: 1
+      n_backbone_layers: 1
+      n_dit_layers: 3
+      text_encoder: minilm
+      text_dim: 384
+      num_inference_steps: 4
+      optimizer_lr: 0.0003
+    act:
+      chunk_size: 16
+      n_action_steps: 8
+      pretrained_backbone_weights: null
+      dim_model: 256
+      dim_feedforward: 1024
+      n_encoder_layers: 2
+      n_decoder_layers: 1
+      n_vae_encoder_layers: 2
+      optimizer_lr: 0.0001
+      optimizer_lr_backbone: 0.0001
+    diffusion:
+      n_obs_steps: 2
+      horizon: 16
+      n_action_steps: 8
+      pretrained_backbone_weights: null
+      down_dims:
+      - 128
+      - 256
+      - 512
+      noise_scheduler_type: DDIM
+      num_train_timesteps: 100
+      num_inference_steps: 10
 profile_name: default
 seed: 0
 artifacts_root: artifacts

@@ -66,6 +66,8 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     result = train(policy, pre, sampler, val, settings, out.training_state, out.live, cfg.seed, fp,
                    on_best=lambda step: export(policy, pre, post, out.best_model))  # fmt: skip
     export(policy, pre, post, out.pretrained_model)
+    if result.best_step is None:  # no held-out episodes: the last model is the best known
+        export(policy, pre, post, out.best_model)
     final = result.losses[-1][1] if result.losses else None
     params = sum(p.numel() for p in policy.parameters())
     print(f"train_policy: {tc.policy} ({kind}, {params / 1e6:.2f} M parameters), {result.steps} steps "

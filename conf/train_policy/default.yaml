@@ -10,7 +10,7 @@ num_threads: 0       # torch threads (0: torch's default)
 # from the dataset's meta/stats.json.
 normalization: {VISUAL: MEAN_STD, STATE: MIN_MAX, ACTION: MIN_MAX}
 train:
-  steps: 3000
+  steps: 2500         # ~0.9 s per flow step on one contended core of the 2-core dev box
   batch_size: 32
   log_every: 25
   checkpoint_every: 250
@@ -22,12 +22,12 @@ policies:
     chunk_size: 16
     n_action_steps: 8
     image_size: 64
-    vision_channels: [32, 64, 128]
-    dim_model: 192
+    vision_channels: [16, 32, 64]
+    dim_model: 128
     n_heads: 4
-    n_encoder_layers: 2
-    n_decoder_layers: 4
-    dim_feedforward: 768
+    n_encoder_layers: 1
+    n_decoder_layers: 3
+    dim_feedforward: 512
     text_encoder: minilm
     text_dim: 384
     num_inference_steps: 4
@@ -37,11 +37,11 @@ policies:
     n_action_steps: 8
     image_size: 64
     patch_size: 8
-    dim_model: 192
+    dim_model: 128
     n_heads: 4
-    n_vision_layers: 2
-    n_backbone_layers: 2
-    n_dit_layers: 4
+    n_vision_layers: 1
+    n_backbone_layers: 1
+    n_dit_layers: 3
     text_encoder: minilm
     text_dim: 384
     num_inference_steps: 4

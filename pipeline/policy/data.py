@@ -41,7 +41,11 @@ class PolicyData:
         return len(self.starts)
 
     def frames_of(self, episodes: list[int]) -> np.ndarray:
-        return np.concatenate([np.arange(self.starts[e], self.ends[e]) for e in episodes]) if episodes else np.zeros(0, int)
+        return (
+            np.concatenate([np.arange(self.starts[e], self.ends[e]) for e in episodes])
+            if episodes
+            else np.zeros(0, int)
+        )
 
 
 def dataset_digest(root: Path) -> str:

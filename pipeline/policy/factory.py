@@ -16,7 +16,7 @@ POLICY_TYPES = {"flow": "flow", "groot": "hoi_groot", "act": "act", "diffusion":
 
 def register() -> None:
     """Make ``flow`` and ``hoi_groot`` known to LeRobot (importing their configuration modules)."""
-    import pipeline.policy.flow  # noqa: F401
+    import pipeline.policy.flow
     import pipeline.policy.hoi_groot  # noqa: F401
 
 

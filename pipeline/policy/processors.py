@@ -25,12 +25,14 @@ def normalizing_processors(config, dataset_stats=None) -> tuple[PolicyProcessorP
         RenameObservationsProcessorStep(rename_map={}),
         AddBatchDimensionProcessorStep(),
         DeviceProcessorStep(device=config.device),
-        NormalizerProcessorStep(features=features, norm_map=config.normalization_mapping, stats=dataset_stats,
-                                device=config.device),  # fmt: skip
+        NormalizerProcessorStep(
+            features=features, norm_map=config.normalization_mapping, stats=dataset_stats, device=config.device
+        ),  # fmt: skip
     ]
     post = [
-        UnnormalizerProcessorStep(features=config.output_features, norm_map=config.normalization_mapping,
-                                  stats=dataset_stats),  # fmt: skip
+        UnnormalizerProcessorStep(
+            features=config.output_features, norm_map=config.normalization_mapping, stats=dataset_stats
+        ),  # fmt: skip
         DeviceProcessorStep(device="cpu"),
     ]
     return (

@@ -66,7 +66,7 @@ class FlowPolicy(PreTrainedPolicy):
         return self.parameters()
 
     def reset(self):
-        self._queue: deque[Tensor] = deque([], maxlen=self.config.n_action_steps)
+        self._queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
 
     def _observation(self, batch: dict[str, Tensor]) -> Tensor:
         images = batch[self.image_key]

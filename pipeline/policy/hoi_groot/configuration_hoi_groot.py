@@ -93,7 +93,9 @@ class HoiGrootConfig(PreTrainedConfig):
         if self.robot_state_feature is None or self.action_feature is None:
             raise ValueError("hoi_groot needs observation.state and an action output")
         if self.robot_state_feature.shape[0] > self.max_state_dim:
-            raise ValueError(f"state has {self.robot_state_feature.shape[0]} values, max_state_dim {self.max_state_dim}")
+            raise ValueError(
+                f"state has {self.robot_state_feature.shape[0]} values, max_state_dim {self.max_state_dim}"
+            )
         if self.action_feature.shape[0] > self.max_action_dim:
             raise ValueError(f"action has {self.action_feature.shape[0]} values, max_action_dim {self.max_action_dim}")
 

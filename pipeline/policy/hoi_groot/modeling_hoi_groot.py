@@ -132,7 +132,7 @@ class HoiGrootPolicy(PreTrainedPolicy):
         return self.parameters()
 
     def reset(self):
-        self._queue: deque[Tensor] = deque([], maxlen=self.config.n_action_steps)
+        self._queue: deque[Tensor] = deque(maxlen=self.config.n_action_steps)
 
     def _embodiment(self, batch: dict, n: int, device) -> Tensor:
         cat = batch.get("embodiment_id")

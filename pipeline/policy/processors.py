@@ -27,12 +27,12 @@ def normalizing_processors(config, dataset_stats=None) -> tuple[PolicyProcessorP
         DeviceProcessorStep(device=config.device),
         NormalizerProcessorStep(
             features=features, norm_map=config.normalization_mapping, stats=dataset_stats, device=config.device
-        ),  # fmt: skip
+        ),
     ]
     post = [
         UnnormalizerProcessorStep(
             features=config.output_features, norm_map=config.normalization_mapping, stats=dataset_stats
-        ),  # fmt: skip
+        ),
         DeviceProcessorStep(device="cpu"),
     ]
     return (

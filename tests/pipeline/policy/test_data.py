@@ -5,7 +5,7 @@ import pytest
 
 from pipeline.artifacts.errors import ArtifactError
 from pipeline.policy.data import BatchSampler, load_policy_data
-from tests.pipeline.policy.conftest import EPISODES, SIZE, T, write_dataset
+from tests.pipeline.policy.policy_data import EPISODES, SIZE, T, write_dataset
 
 
 def test_cache_holds_the_decoded_video_and_is_reused(tiny_dataset, tmp_path):

@@ -64,20 +64,18 @@ def save_state(path: Path, state: dict) -> None:
 
 
 def val_loss(policy, pre, sampler: BatchSampler | None, batches: int, batch_size: int, seed: int) -> float | None:
-    """Mean loss on held-out episodes: fixed frames and noise (its own RNG streams, so
-    evaluating does not change what training draws next)."""
+    """Mean training objective on held-out episodes: fixed frames and noise (its own RNG streams,
+    so evaluating does not change what training draws next). In training mode: ACT's loss needs
+    its VAE encoder, which runs in training mode only."""
     if sampler is None or batches <= 0:
         return None
     rng = np.random.default_rng(seed)
-    was_training = policy.training
-    policy.eval()
     losses = []
     with torch.random.fork_rng(), torch.no_grad():
         torch.manual_seed(seed)
         for _ in range(batches):
             loss, _ = policy.forward(pre(sampler.sample(rng, batch_size)))
             losses.append(float(loss))
-    policy.train(was_training)
     return float(np.mean(losses))
 
 

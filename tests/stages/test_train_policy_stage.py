@@ -18,7 +18,7 @@ from pipeline.paths import PROJECT_ROOT
 from pipeline.policy.runtime import load_policy
 from stages.train_policy import run
 from tests.conftest import load_config
-from tests.pipeline.policy.policy_data import artifacts_with_dataset, tiny_dataset, write_dataset  # noqa: F401
+from tests.pipeline.policy.policy_data import write_dataset
 
 ENV = {**os.environ, "MUJOCO_GL": "egl", "HF_HUB_OFFLINE": "1", "OMP_NUM_THREADS": "1"}
 
@@ -99,7 +99,7 @@ def test_every_policy_type_trains_into_lerobot_layout(artifacts_with_dataset, ch
 
 
 def test_unknown_policy_is_a_one_line_error(artifacts_with_dataset):
-    with pytest.raises(HoiforgeError, match="train_policy.policy: 'pi0' is not one of"):
+    with pytest.raises(HoiforgeError, match=r"train_policy.policy: 'pi0' is not one of"):
         _run_in_process(artifacts_with_dataset, "train_policy.policy=pi0")
 
 
@@ -119,7 +119,7 @@ def test_dataset_without_the_camera_leaves_nothing(tmp_path):
 def test_resume_from_another_config_is_refused(artifacts_with_dataset):
     tp = _run_in_process(artifacts_with_dataset, "train_policy.train.steps=2")
     before = (tp.policy("flow").pretrained_model / "model.safetensors").read_bytes()
-    with pytest.raises(HoiforgeError, match="training_state.pt: training state of another config"):
+    with pytest.raises(HoiforgeError, match=r"training_state.pt: training state of another config"):
         _run_in_process(artifacts_with_dataset, "train_policy.train.steps=2", "train_policy.policies.flow.dim_model=48")
     assert (tp.policy("flow").pretrained_model / "model.safetensors").read_bytes() == before
 

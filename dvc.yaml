@@ -27,6 +27,8 @@ stages:
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/spatial.py
@@ -66,6 +68,8 @@ stages:
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/spatial.py
@@ -99,6 +103,8 @@ stages:
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources
@@ -133,6 +139,8 @@ stages:
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
@@ -164,6 +172,8 @@ stages:
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
@@ -213,6 +223,8 @@ stages:
       - pipeline/metrics
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/spatial.py
@@ -250,21 +262,24 @@ stages:
     # folder: `dvc exp run -S train_policy.policy=act`.
     cmd: python -m stages.train_policy --params params.yaml
     deps:
-      - stages/train_policy.py
-      - stages/runner.py
       - pipeline/__init__.py
-      - pipeline/errors.py
-      - pipeline/paths.py
-      - pipeline/spatial.py
-      - pipeline/config
-      - pipeline/robot
-      - pipeline/task
-      - pipeline/sim
-      - pipeline/control
-      - pipeline/generate
-      - pipeline/hoi
-      - pipeline/policy
       - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/native_logs.py
+      - pipeline/paths.py
+      - pipeline/policy
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
+      - stages/runner.py
+      - stages/train_policy.py
       - artifacts/${task.name}/${train_policy.source_stage}/lerobot
     params:
       - artifacts_root

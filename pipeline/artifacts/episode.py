@@ -147,11 +147,14 @@ class ImageStream:
         t: float64 [F] simulation seconds, strictly increasing.
         frames: uint8 [F, H, W, 3] RGB.
         frame_id: The camera name (also the Foxglove frame id).
+        fovy_deg: Vertical field of view of the (pinhole, square-pixel) camera, degrees, or
+            None when unknown; with it the episode publishes the camera's calibration.
     """
 
     t: np.ndarray
     frames: np.ndarray
     frame_id: str
+    fovy_deg: float | None = None
 
     def __post_init__(self) -> None:
         self.t = _times(self.t, "ImageStream")
@@ -189,7 +192,7 @@ class Event:
             raise ValueError(f"Event {self.topic}: payload must be a dict")
 
 
-RESERVED_TOPICS = ("/tf",)
+RESERVED_TOPICS = ("/tf", "/joint_states")
 """Topics the episode format uses itself (camera topics are ``/camera/<name>``)."""
 
 

@@ -4,7 +4,10 @@ Layout (``docs/artifacts.md`` is the reference):
 
 - ``/tf``: ``foxglove.FrameTransforms`` (protobuf), one message per time step, one transform
   per body from ``world``; quaternions converted wxyz -> xyzw here and only here.
-- ``/camera/<name>``: ``foxglove.CompressedImage`` (protobuf), PNG or JPEG.
+- ``/camera/<name>``: ``foxglove.CompressedImage`` (protobuf), PNG or JPEG; with the camera's
+  field of view, ``/camera/<name>/calibration``: ``foxglove.CameraCalibration`` per frame.
+- ``/joint_states``: ``foxglove.JointStates`` (protobuf), derived from ``/state/qpos``: one
+  message per sample, the 1-DoF joints' positions by name (readers rebuild nothing from it).
 - numeric streams (``/state/qpos``, ``/action``, ...): JSON messages ``{"t", "data"}`` with a
   JSON schema per topic; column names in the channel metadata ``names``.
 - events (``/contacts``, ``/skills``, ...): JSON messages ``{"t", "payload"}``.
@@ -32,8 +35,10 @@ from typing import Any, Literal
 import cv2
 import numpy as np
 import orjson
+from foxglove_schemas_protobuf.CameraCalibration_pb2 import CameraCalibration
 from foxglove_schemas_protobuf.CompressedImage_pb2 import CompressedImage
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
+from foxglove_schemas_protobuf.JointStates_pb2 import JointStates
 from google.protobuf.timestamp_pb2 import Timestamp
 from mcap.reader import McapReader, make_reader
 from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
@@ -50,7 +55,11 @@ PROFILE = "hoiforge"
 META_NAME = "hoiforge.episode"
 SCENE_ATTACHMENT = "scene.xml"
 TF_TOPIC = "/tf"
-KIND_KEY = "hoiforge.kind"  # channel metadata: "stream" | "event" | "transforms" | "image"
+QPOS_TOPIC = "/state/qpos"
+JOINTS_TOPIC = "/joint_states"  # foxglove.JointStates, derived from QPOS_TOPIC by the writer
+CALIBRATION = "calibration"  # /camera/<name>/calibration
+# channel metadata: "stream" | "event" | "transforms" | "image" | "calibration" | "joints"
+KIND_KEY = "hoiforge.kind"
 STREAM_SCHEMA = "hoiforge.Stream"
 EVENT_SCHEMA = "hoiforge.Event"
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
@@ -171,6 +180,7 @@ class EpisodeWriter:
         self._names: dict[str, list[str]] = {}  # stream topic (or /tf) -> column / body names
         self._shapes: dict[str, tuple[int, ...]] = {}  # camera topic -> frame shape
         self._last_t: dict[str, float] = {}
+        self._joint_cols: list[tuple[int, str]] | None = None  # qpos column, joint name
 
     # -- lifecycle ---------------------------------------------------------------------------
 
@@ -307,6 +317,28 @@ class EpisodeWriter:
         channel = self._channel(topic, "stream", make)
         self._names[topic] = cols
         self._put(topic, channel, t, ns, data)
+        if topic == QPOS_TOPIC:
+            self._add_joint_states(t, ns, cols, row)
+
+    def _add_joint_states(self, t: float, ns: int, cols: list[str], row: np.ndarray) -> None:
+        """``/joint_states`` for a qpos sample: the columns of 1-DoF joints (hinge, slide),
+        named like the joint; free and ball joints' columns (``name:x``, ``name:qw``, ...) are
+        in ``/tf`` as their bodies' poses instead."""
+        if self._joint_cols is None:
+            self._joint_cols = [(i, n) for i, n in enumerate(cols) if ":" not in n]
+        if not self._joint_cols:
+            return
+        stamp = _timestamp(ns)
+        msg = JointStates(timestamp=stamp)
+        values = row.tolist()
+        for i, name in self._joint_cols:
+            msg.joints.add(name=name, position=values[i])
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            return self._protobuf_schema(JointStates), "protobuf", {}
+
+        channel = self._channel(JOINTS_TOPIC, "joints", make)
+        self._put(JOINTS_TOPIC, channel, t, ns, msg.SerializeToString())
 
     def add_stream(self, topic: str, stream: ep.Stream) -> None:
         """Adds every sample of ``stream`` on ``topic``."""
@@ -370,8 +402,10 @@ class EpisodeWriter:
                 transforms.parent,
             )
 
-    def add_image(self, camera: str, t: float, frame: np.ndarray) -> None:
-        """Adds one RGB uint8 [H, W, 3] frame of ``camera``, encoded as PNG or JPEG."""
+    def add_image(self, camera: str, t: float, frame: np.ndarray, fovy_deg: float | None = None) -> None:
+        """Adds one RGB uint8 [H, W, 3] frame of ``camera``, encoded as PNG or JPEG; with the
+        camera's vertical field of view ``fovy_deg``, also its ``foxglove.CameraCalibration``
+        (so Foxglove's 3D panel places the image in the camera's ``/tf`` frame)."""
         self._require_open()
         frame = np.asarray(frame)
         if frame.dtype != np.uint8 or frame.ndim != 3 or frame.shape[2] != 3:
@@ -380,6 +414,8 @@ class EpisodeWriter:
             )
         if not camera or "/" in camera:
             raise ValueError(f"camera name {camera!r} must be non-empty without '/'")
+        if fovy_deg is not None and not 0.0 < float(fovy_deg) < 180.0:
+            raise ValueError(f"camera {camera}: fovy_deg must be in (0, 180), got {fovy_deg!r}")
         topic = ep.camera_topic(camera)
         if self._shapes.get(topic, frame.shape) != frame.shape:
             raise ValueError(f"camera {camera}: frame shape {frame.shape} != {self._shapes[topic]}")
@@ -401,11 +437,31 @@ class EpisodeWriter:
         channel = self._channel(topic, "image", make)
         self._shapes[topic] = frame.shape
         self._put(topic, channel, t, ns, msg.SerializeToString())
+        if fovy_deg is not None:
+            self._add_calibration(camera, t, ns, frame.shape[1], frame.shape[0], float(fovy_deg))
+
+    def _add_calibration(self, camera: str, t: float, ns: int, width: int, height: int, fovy: float) -> None:
+        # A pinhole with square pixels, as MuJoCo renders: fovy is vertical; the principal
+        # point is the image centre in OpenCV's convention (pixel centres at integers).
+        f = 0.5 * height / math.tan(math.radians(fovy) / 2.0)
+        cx, cy = (width - 1) / 2.0, (height - 1) / 2.0
+        msg = CameraCalibration(
+            timestamp=_timestamp(ns), frame_id=camera, width=width, height=height,
+            distortion_model="plumb_bob", D=[0.0] * 5, K=[f, 0, cx, 0, f, cy, 0, 0, 1],
+            R=[1, 0, 0, 0, 1, 0, 0, 0, 1], P=[f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0],
+        )  # fmt: skip
+        topic = f"{ep.camera_topic(camera)}/{CALIBRATION}"
+
+        def make() -> tuple[int, str, dict[str, str]]:
+            return self._protobuf_schema(CameraCalibration), "protobuf", {"fovy_deg": repr(fovy)}
+
+        channel = self._channel(topic, CALIBRATION, make)
+        self._put(topic, channel, t, ns, msg.SerializeToString())
 
     def add_images(self, camera: str, images: ep.ImageStream) -> None:
         """Adds every frame of ``images`` as camera ``camera``."""
         for i in range(len(images)):
-            self.add_image(camera, images.t[i], images.frames[i])
+            self.add_image(camera, images.t[i], images.frames[i], images.fovy_deg)
 
     def add_event(self, topic: str, t: float, payload: dict[str, Any]) -> None:
         """Adds a JSON event (times on one topic must not decrease)."""
@@ -470,7 +526,8 @@ def write_episode(
             elif kind == "tf" and tf is not None:
                 w.add_transforms_sample(tf.t[i], tf.names, tf.pos[i], tf.quat_wxyz[i], tf.parent)
             elif kind == "image":
-                w.add_image(key, episode.images[key].t[i], episode.images[key].frames[i])
+                im = episode.images[key]
+                w.add_image(key, im.t[i], im.frames[i], im.fovy_deg)
             else:
                 e = episode.events[i]
                 w.add_event(e.topic, e.t, e.payload)
@@ -602,6 +659,7 @@ def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episod
     tf_pos: list[list[list[float]]] = []
     tf_quat: list[list[list[float]]] = []
     frames_of: dict[str, tuple[list[int], list[np.ndarray]]] = {}
+    fovy: dict[str, float] = {}
     events: list[ep.Event] = []
     with _open_mcap(p) as reader:
         meta = _read_meta(p, reader)
@@ -631,6 +689,9 @@ def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episod
                 tf_quat.append(
                     [[f.rotation.w, f.rotation.x, f.rotation.y, f.rotation.z] for f in msg.transforms]
                 )
+            elif kind == CALIBRATION:
+                cam = topic.removeprefix("/camera/").removesuffix(f"/{CALIBRATION}")
+                fovy[cam] = float(channel.metadata["fovy_deg"])
             elif kind == "image" and images:
                 msg = CompressedImage.FromString(message.data)
                 cam = topic.removeprefix("/camera/")
@@ -664,7 +725,7 @@ def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episod
                     tf_parent,
                 ),
                 images={
-                    cam: ep.ImageStream(seconds(t), np.stack(frames), cam)
+                    cam: ep.ImageStream(seconds(t), np.stack(frames), cam, fovy.get(cam))
                     for cam, (t, frames) in frames_of.items()
                 },
                 events=events,

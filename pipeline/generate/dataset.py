@@ -91,7 +91,8 @@ def write_dataset(
                 qpos = episode.streams[QPOS]
                 episode.transforms = transforms_from_qpos(env.model, qpos.t, qpos.data)
             for cam in render.cameras:
-                episode.images[cam] = ImageStream(r.times, r.images[cam], cam)
+                fovy = float(env.model.cam_fovy[env.model.camera(cam).id])
+                episode.images[cam] = ImageStream(r.times, r.images[cam], cam, fovy)
             episode.meta.extra["dataset_index"] = k
             episode.meta.config["render"] = dataclasses.asdict(render)  # what made its frames
             write_episode(tmp_dir / Path(episode_path(k)).name, episode, image_format="jpeg")

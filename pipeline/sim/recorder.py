@@ -61,10 +61,10 @@ class StateRecorder:
         m = env.model
         self.w, self.env = writer, env
         self.qpos_names = qpos_names(m)
-        self.qvel_names = [f"dof{i}" for i in range(m.nv)]
+        self.qvel_names = qvel_names(m)
         self.ctrl_names = _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu, "act")
         self.body_ids = list(range(1, m.nbody))
-        self.body_names = [m.body(i).name for i in self.body_ids]
+        self.frame_names = frame_names(m)
         self.transforms, self.defer = transforms, defer
         self._states: list[tuple[float, np.ndarray]] = []
         self._pending: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
@@ -79,7 +79,7 @@ class StateRecorder:
         else:
             self._write_state(t, qpos, d.qvel, d.ctrl)
         if self.transforms:
-            self.w.add_transforms_sample(t, self.body_names, d.xpos[self.body_ids], d.xquat[self.body_ids])
+            self.w.add_transforms_sample(t, self.frame_names, *frame_poses(self.env.model, d))
         else:
             self._states.append((t, qpos))
 
@@ -161,17 +161,61 @@ class RateRecorder:
             self.next_action += self.action_dt
 
 
+# MuJoCo's camera looks along -z with y up; an image frame (Foxglove, ROS, OpenCV) looks along
+# +z with y down: the same axes turned half a turn about x.
+_OPTICAL = np.array([0.0, 1.0, 0.0, 0.0])
+
+
+def frame_names(model) -> list[str]:
+    """The ``/tf`` frames: every body but the world, then every camera (by name)."""
+    cams = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, i) or f"camera{i}" for i in range(model.ncam)]
+    return [model.body(i).name for i in range(1, model.nbody)] + cams
+
+
+def frame_poses(model, data) -> tuple[np.ndarray, np.ndarray]:
+    """World positions [F, 3] and wxyz orientations [F, 4] of ``frame_names``' frames, from
+    ``data``'s current kinematics. Cameras are optical frames (z forward, x right, y down),
+    which is how Foxglove's 3D panel projects their images."""
+    pos = np.concatenate([data.xpos[1:], data.cam_xpos])
+    quat = np.empty((model.nbody - 1 + model.ncam, 4))
+    quat[: model.nbody - 1] = data.xquat[1:]
+    q = np.empty(4)
+    for c in range(model.ncam):
+        mujoco.mju_mat2Quat(q, data.cam_xmat[c])
+        mujoco.mju_mulQuat(quat[model.nbody - 1 + c], q, _OPTICAL)
+    return pos, quat
+
+
 def transforms_from_qpos(model, t: np.ndarray, qpos: np.ndarray) -> TransformStream:
-    """``/tf`` of every body but the world at each [N, nq] ``qpos`` (forward kinematics), as
-    ``StateRecorder`` writes it."""
+    """``/tf`` (``frame_names``: bodies and cameras) at each [N, nq] ``qpos`` (forward
+    kinematics), as ``StateRecorder`` writes it."""
     data = mujoco.MjData(model)
-    ids = list(range(1, model.nbody))
-    pos, quat = np.empty((len(t), len(ids), 3)), np.empty((len(t), len(ids), 4))
+    names = frame_names(model)
+    pos, quat = np.empty((len(t), len(names), 3)), np.empty((len(t), len(names), 4))
     for i, q in enumerate(qpos):
         data.qpos[:] = q
         mujoco.mj_kinematics(model, data)
-        pos[i], quat[i] = data.xpos[ids], data.xquat[ids]
-    return TransformStream(t, [model.body(i).name for i in ids], pos, quat)
+        mujoco.mj_comPos(model, data)  # a camera that tracks a body needs the subtree centres
+        mujoco.mj_camlight(model, data)
+        pos[i], quat[i] = frame_poses(model, data)
+    return TransformStream(t, names, pos, quat)
+
+
+def qvel_names(m) -> list[str]:
+    """``/state/qvel`` columns: a 1-DoF joint's name, ``name:vx``...``name:wz`` for a free
+    joint (linear then angular), ``name:wx``...``name:wz`` for a ball joint."""
+    names = [f"qvel{i}" for i in range(m.nv)]
+    suffix = {
+        int(mujoco.mjtJoint.mjJNT_FREE): ["vx", "vy", "vz", "wx", "wy", "wz"],
+        int(mujoco.mjtJoint.mjJNT_BALL): ["wx", "wy", "wz"],
+    }
+    for j in range(m.njnt):
+        adr, name = m.jnt_dofadr[j], m.joint(j).name
+        if not name:  # unnamed: keep qvel<i>
+            continue
+        for k, s in enumerate(suffix.get(int(m.jnt_type[j]), [""])):
+            names[adr + k] = f"{name}:{s}" if s else name
+    return names
 
 
 def qpos_names(m) -> list[str]:

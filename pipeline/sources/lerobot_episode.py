@@ -20,7 +20,7 @@ from pipeline.artifacts.errors import ArtifactError
 from pipeline.artifacts.lerobot_io import open_lerobot_dataset
 from pipeline.paths import portable
 from pipeline.robot.action import ACTION_DIM, ACTION_NAMES
-from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names
+from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names, qvel_names
 from pipeline.spatial import rotate_z, yaw_quat
 
 STATE_DIM = 70
@@ -83,7 +83,7 @@ def import_lerobot_episode(root: str | Path, episode_index: int, scene, meta: Ep
         ctrl[:, r.adhesion_ids[side]] = state[:, col]
     return Episode(meta=meta, mjcf=scene.xml, streams={
         QPOS: Stream(t, qpos, qpos_names(scene.model)),
-        QVEL: Stream(t, qvel, [f"dof{i}" for i in range(scene.model.nv)]),
+        QVEL: Stream(t, qvel, qvel_names(scene.model)),
         CTRL: Stream(t, ctrl, [f"act{i}" for i in range(scene.model.nu)]),
         ACTION: Stream(t, action, ACTION_NAMES),
     })  # fmt: skip

@@ -22,7 +22,7 @@ from pipeline.artifacts.atomic import atomic_path
 from pipeline.artifacts.episode import Episode, EpisodeMeta, Stream, TransformStream
 from pipeline.artifacts.errors import ArtifactError
 from pipeline.robot.action import ACTION_NAMES, UPPER_BODY_JOINTS
-from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names
+from pipeline.sim.recorder import ACTION, CTRL, QPOS, QVEL, qpos_names, qvel_names
 from pipeline.spatial import quat_yaw, rotate_z
 
 REQUIRED = ("fps", "joint_pos", "joint_vel", "body_pos_w", "body_quat_w", "body_lin_vel_w",
@@ -136,7 +136,7 @@ def motion_to_episode(m: Motion, scene, meta: EpisodeMeta, object_name: str | No
     vel_names = [f"{b}:{k}" for b in m.body_names for k in ("vx", "vy", "vz", "wx", "wy", "wz")]
     streams = {
         QPOS: Stream(t, qpos, qpos_names(scene.model)),
-        QVEL: Stream(t, qvel, [f"dof{i}" for i in range(scene.model.nv)]),
+        QVEL: Stream(t, qvel, qvel_names(scene.model)),
         CTRL: Stream(t, np.zeros((len(t), scene.model.nu)), [f"act{i}" for i in range(scene.model.nu)]),
         ACTION: Stream(t, _actions(m, r, order), ACTION_NAMES),
         BODY_VEL: Stream(t, body_vel, vel_names),

@@ -6,8 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from foxglove_schemas_protobuf.CameraCalibration_pb2 import CameraCalibration
 from foxglove_schemas_protobuf.CompressedImage_pb2 import CompressedImage
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
+from foxglove_schemas_protobuf.JointStates_pb2 import JointStates
 from google.protobuf.descriptor_pb2 import FileDescriptorSet
 from mcap.reader import make_reader
 from mcap.writer import Writer
@@ -33,6 +35,8 @@ from pipeline.artifacts.mcap_episode import (
 FOXGLOVE = {
     "foxglove.FrameTransforms": FrameTransforms,
     "foxglove.CompressedImage": CompressedImage,
+    "foxglove.CameraCalibration": CameraCalibration,
+    "foxglove.JointStates": JointStates,
 }
 MJCF = '<mujoco model="scene"><!-- ü --><worldbody/></mujoco>'
 
@@ -62,11 +66,12 @@ def make_episode(seed: int = 0) -> Episode:
         ),
         mjcf=MJCF,
         streams={
-            "/state/qpos": Stream(t, qpos, [f"q{i}" for i in range(5)]),
+            # 1-DoF joints by name, a free joint's columns with a suffix (not in /joint_states)
+            "/state/qpos": Stream(t, qpos, ["base:x", "base:qw", "knee", "hip", "elbow"]),
             "/action": Stream(t[::2], rng.standard_normal((n // 2, 2)), ["vx", "yaw_rate"]),
         },
         transforms=TransformStream(t, ["pelvis", "left_palm", "box"], rng.standard_normal((n, b, 3)), quat),
-        images={"head": ImageStream(t[::8], frames, "head")},
+        images={"head": ImageStream(t[::8], frames, "head", fovy_deg=90.0)},
         events=[
             Event("/contacts", float(t[3]), {"a": "left_palm", "b": "box", "force": 12.5}),
             Event("/skills", float(t[0]), {"name": "reach", "ids": [1, 2], "nested": {"k": 1}}),
@@ -105,7 +110,7 @@ def test_round_trip_exact(written):
     assert np.array_equal(rtf.quat_wxyz, tf.quat_wxyz)  # wxyz -> xyzw -> wxyz loses nothing
     assert np.array_equal(rtf.t, tf.t)  # shares the state's times, so exact
     im, rim = ep.images["head"], got.images["head"]
-    assert rim.frame_id == "head"
+    assert rim.frame_id == "head" and rim.fovy_deg == 90.0
     assert rim.frames.dtype == np.uint8 and np.array_equal(rim.frames, im.frames)  # PNG lossless
     assert np.array_equal(rim.t, im.t)
     assert got.events == ep.events
@@ -146,6 +151,8 @@ def test_plain_mcap_reader_and_published_schemas(written):
         "/action": 20,
         "/tf": 40,
         "/camera/head": 5,
+        "/camera/head/calibration": 5,
+        "/joint_states": 40,
         "/contacts": 2,
         "/skills": 1,
     }
@@ -161,6 +168,20 @@ def _check_foxglove(ep: Episode, topic: str, msg, log_time: int) -> None:
             w, x, y, z = ep.transforms.quat_wxyz[i, j]
             assert (ft.rotation.x, ft.rotation.y, ft.rotation.z, ft.rotation.w) == (x, y, z, w)
             assert (ft.translation.x, ft.translation.y, ft.translation.z) == tuple(ep.transforms.pos[i, j])
+    elif topic == "/joint_states":
+        qpos = ep.streams["/state/qpos"]
+        i = int(np.searchsorted([to_ns(t) for t in qpos.t], log_time))
+        assert msg.timestamp.seconds * 10**9 + msg.timestamp.nanos == log_time
+        assert [(j.name, j.position) for j in msg.joints] == [
+            (n, qpos.data[i, qpos.names.index(n)]) for n in ("knee", "hip", "elbow")
+        ]
+    elif topic == "/camera/head/calibration":
+        # 90 degrees vertical on 12 rows: f = 6 px; the principal point is the image centre
+        assert (msg.frame_id, msg.width, msg.height) == ("head", 16, 12)
+        assert np.allclose(msg.K, [6, 0, 7.5, 0, 6, 5.5, 0, 0, 1])
+        assert np.allclose(msg.P, [6, 0, 7.5, 0, 0, 6, 5.5, 0, 0, 0, 1, 0])
+        assert msg.distortion_model == "plumb_bob" and list(msg.R) == [1, 0, 0, 0, 1, 0, 0, 0, 1]
+        assert msg.timestamp.seconds * 10**9 + msg.timestamp.nanos == log_time
     else:
         assert topic == "/camera/head"
         assert msg.format == "png" and msg.frame_id == "head"

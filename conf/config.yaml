@@ -21,6 +21,9 @@ artifacts_root: artifacts
 
 hydra:
   output_subdir: null
+  job_logging:
+    root:
+      level: WARNING  # libraries' INFO records (LeRobot's "Using video codec") are not a stage's output
   run:
     dir: .
   sweep:

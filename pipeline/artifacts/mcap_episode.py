@@ -134,6 +134,42 @@ def _timestamp(ns: int) -> Timestamp:
     return Timestamp(seconds=ns // 1_000_000_000, nanos=ns % 1_000_000_000)
 
 
+def _varint(n: int) -> bytes:
+    out = bytearray()
+    while True:
+        byte, n = n & 0x7F, n >> 7
+        out.append(byte | (0x80 if n else 0))
+        if not n:
+            return bytes(out)
+
+
+class _JointStatesEncoder:
+    """``foxglove.JointStates`` of a qpos row's 1-DoF joint columns, in protobuf's wire format
+    with the names' bytes built once: a third of the cost of building the message (a protobuf
+    sub-message per joint per sample tripled the cost of recording qpos). The schema test
+    decodes every message with Foxglove's published classes."""
+
+    def __init__(self, cols: list[str]):
+        self.columns = np.array([i for i, n in enumerate(cols) if ":" not in n], dtype=np.intp)
+        parts, offsets, size = [], [], 0
+        for i in self.columns:
+            name = cols[i].encode()
+            # JointState: name = 1 (length-delimited), position = 2 (64-bit)
+            inner = b"\x0a" + _varint(len(name)) + name + b"\x11"
+            head = b"\x12" + _varint(len(inner) + 8) + inner  # JointStates.joints = 2
+            offsets.append(size + len(head))
+            parts.append(head + bytes(8))
+            size += len(head) + 8
+        self._template = np.frombuffer(b"".join(parts), dtype=np.uint8)
+        self._at = (np.array(offsets, dtype=np.intp)[:, None] + np.arange(8)).ravel()
+
+    def encode(self, ns: int, row: np.ndarray) -> bytes:
+        stamp = _timestamp(ns).SerializeToString()
+        buf = self._template.copy()
+        buf[self._at] = np.ascontiguousarray(row[self.columns], dtype="<f8").view(np.uint8)
+        return b"\x0a" + _varint(len(stamp)) + stamp + buf.tobytes()  # JointStates.timestamp = 1
+
+
 class EpisodeWriter:
     """Streams an episode to an MCAP file, sample by sample; the file appears on success only.
 
@@ -160,6 +196,7 @@ class EpisodeWriter:
         jpeg_quality: int = 90,
         compression: Literal["zstd", "lz4", "none"] = "zstd",
         chunk_size: int = 1 << 20,
+        joint_states: bool = True,
     ):
         if image_format not in ("png", "jpeg"):
             raise ValueError(f"image_format must be 'png' or 'jpeg', got {image_format!r}")
@@ -180,7 +217,8 @@ class EpisodeWriter:
         self._names: dict[str, list[str]] = {}  # stream topic (or /tf) -> column / body names
         self._shapes: dict[str, tuple[int, ...]] = {}  # camera topic -> frame shape
         self._last_t: dict[str, float] = {}
-        self._joint_cols: list[tuple[int, str]] | None = None  # qpos column, joint name
+        self._joints: _JointStatesEncoder | None = None
+        self._joint_states = joint_states  # off: no /joint_states (an intermediate file)
 
     # -- lifecycle ---------------------------------------------------------------------------
 
@@ -317,28 +355,23 @@ class EpisodeWriter:
         channel = self._channel(topic, "stream", make)
         self._names[topic] = cols
         self._put(topic, channel, t, ns, data)
-        if topic == QPOS_TOPIC:
+        if topic == QPOS_TOPIC and self._joint_states:
             self._add_joint_states(t, ns, cols, row)
 
     def _add_joint_states(self, t: float, ns: int, cols: list[str], row: np.ndarray) -> None:
         """``/joint_states`` for a qpos sample: the columns of 1-DoF joints (hinge, slide),
         named like the joint; free and ball joints' columns (``name:x``, ``name:qw``, ...) are
         in ``/tf`` as their bodies' poses instead."""
-        if self._joint_cols is None:
-            self._joint_cols = [(i, n) for i, n in enumerate(cols) if ":" not in n]
-        if not self._joint_cols:
+        if self._joints is None:
+            self._joints = _JointStatesEncoder(cols)
+        if not self._joints.columns.size:
             return
-        stamp = _timestamp(ns)
-        msg = JointStates(timestamp=stamp)
-        values = row.tolist()
-        for i, name in self._joint_cols:
-            msg.joints.add(name=name, position=values[i])
 
         def make() -> tuple[int, str, dict[str, str]]:
             return self._protobuf_schema(JointStates), "protobuf", {}
 
         channel = self._channel(JOINTS_TOPIC, "joints", make)
-        self._put(JOINTS_TOPIC, channel, t, ns, msg.SerializeToString())
+        self._put(JOINTS_TOPIC, channel, t, ns, self._joints.encode(ns, row))
 
     def add_stream(self, topic: str, stream: ep.Stream) -> None:
         """Adds every sample of ``stream`` on ``topic``."""

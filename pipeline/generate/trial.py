@@ -156,7 +156,9 @@ class TrialRunner:
         meta = episode_meta(env, self.recorded, seed, extra={"stage": "generate_demos", "trial": trial})
         result = TrialResult(trial, seed, False, "")
         t0 = env.time
-        with EpisodeWriter(path, meta, mjcf=env.scene.xml) as writer:
+        # No /joint_states in a trial (a third more messages per state): the rendered episode
+        # has them, for Foxglove, like its /tf.
+        with EpisodeWriter(path, meta, mjcf=env.scene.xml, joint_states=False) as writer:
             # No /tf while the trial runs: an accepted trial gets it when rendered (with its camera
             # frames, pipeline/generate/dataset.py), a kept rejected one at its end. The streams are
             # encoded once the verdict is in, and not at all for a rejected trial that is not kept

@@ -50,3 +50,25 @@ def test_writing_av1_videos_prints_nothing(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert (tmp_path / "ds" / "meta" / "info.json").exists()
     assert (proc.stdout, proc.stderr) == ("", "")
+
+
+def test_a_stage_shows_library_warnings_but_not_their_info(tmp_path):
+    """Hydra's job logging prints to stdout: at INFO it printed LeRobot's "Using video codec"
+    once per episode. A stage run by hand shows warnings only."""
+    probe = (
+        "import logging\n"
+        "from stages.runner import run_stage\n"
+        "def run(cfg, paths):\n"
+        "    logging.getLogger('lerobot').info('routine')\n"
+        "    logging.info('routine')\n"
+        "    logging.warning('a real warning')\n"
+        "    print('probe: done')\n"
+        "run_stage('probe', run)\n"
+    )
+    env = {**os.environ, "HF_HUB_OFFLINE": "1"}
+    proc = subprocess.run([sys.executable, "-c", probe, "task=box_lift", "profile=smoke",
+                           f"artifacts_root={tmp_path}"], cwd=PROJECT_ROOT, env=env, capture_output=True,
+                          text=True, timeout=300)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "routine" not in proc.stdout + proc.stderr
+    assert "a real warning" in proc.stdout + proc.stderr and "probe: done" in proc.stdout

@@ -5,10 +5,10 @@ its imports (``import``/``from`` statements anywhere in a module, lazy ones incl
 under ``if TYPE_CHECKING:``) to every module under ``pipeline/``, ``stages/`` and ``scripts/``
 that can run. A file directly under ``pipeline/``, ``stages/`` or ``scripts/`` is listed as that
 file; a subpackage of ``pipeline/`` as its folder (``pipeline/control``), except one the stage
-reaches only through its config schema (``config.py`` and ``__init__.py``), which lists those two
-files, so that every stage reading the root schema does not re-run when, say, generation code
-changes. Deps outside those folders (``assets/g1``, upstream artifacts) are written by hand and
-left alone.
+reaches only through its config schema (``config.py``, ``__init__.py``), which lists just those
+files, so that a stage reading the root schema does not re-run when, say, generation code
+changes. Empty ``__init__.py`` files run nothing and are left out (DVC warns about empty deps).
+Deps outside those folders (``assets/g1``, upstream artifacts) are written by hand, left alone.
 
 Usage: python scripts/dvc_deps.py [--check | --fix] [--dvc-yaml dvc.yaml]
 ``--check`` (default) prints one line per missing or unneeded dep and exits 1 if there is any;
@@ -128,6 +128,8 @@ def deps_of(root: Path, files: list[Path]) -> list[str]:
     by_package: dict[str, list[Path]] = {}
     deps = set()
     for path in files:
+        if path.name == "__init__.py" and not path.read_text().strip():
+            continue  # runs nothing; the check asks for it once it has content
         rel = path.relative_to(root)
         if rel.parts[0] == "pipeline" and len(rel.parts) > 2:
             by_package.setdefault(f"pipeline/{rel.parts[1]}", []).append(rel)
@@ -135,7 +137,7 @@ def deps_of(root: Path, files: list[Path]) -> list[str]:
             deps.add(rel.as_posix())
     for package, rels in by_package.items():
         if all(len(r.parts) == 3 and r.name in SCHEMA_FILES for r in rels):
-            deps.update(f"{package}/{name}" for name in SCHEMA_FILES if (root / package / name).is_file())
+            deps.update(r.as_posix() for r in rels)
         else:
             deps.add(package)
     return sorted(deps)
@@ -197,7 +199,8 @@ def problems(root: Path, dvc_yaml: Path) -> list[str]:
             lines.append(f"{dvc_yaml.name}: stage '{stage.name}': add dep '{dep}' (imported: {chain})")
         for dep in stage.unneeded():
             wider = next((r for r in stage.required if covers(r, dep)), None)
-            why = f"'{wider}' covers it" if wider else "not imported by its cmd"
+            empty = dep.endswith("__init__.py") and (root / dep).is_file() and not (root / dep).read_text().strip()
+            why = f"'{wider}' covers it" if wider else "empty" if empty else "not imported by its cmd"
             lines.append(f"{dvc_yaml.name}: stage '{stage.name}': remove dep '{dep}' ({why})")
     return lines
 

@@ -21,7 +21,6 @@ def test_annotate_skills_needs_the_action_layout():
     deps = required_deps(PROJECT_ROOT, "python -m stages.annotate_skills --params params.yaml")
     assert "pipeline/robot" in deps and "pipeline/control" in deps
     assert deps["stages/annotate_skills.py"] == ["stages.annotate_skills"]
-    assert deps["stages/__init__.py"] == ["stages"]
 
 
 def write_project(root: Path, files: dict[str, str]) -> Path:
@@ -34,11 +33,11 @@ def write_project(root: Path, files: dict[str, str]) -> Path:
 
 @pytest.fixture
 def tiny(tmp_path) -> Path:
-    """A project of four modules: a stage, a schema-only package and a code package."""
+    """A stage reading a schema-only package (empty ``__init__``) and two code packages."""
     return write_project(
         tmp_path,
         {
-            "stages/__init__.py": "",
+            "stages/__init__.py": '"""Stages."""\n',
             "stages/run.py": """\
                 from typing import TYPE_CHECKING
 
@@ -51,7 +50,7 @@ def tiny(tmp_path) -> Path:
                 def main():
                     from pipeline.sim import env  # lazy: still a dep
                 """,
-            "pipeline/__init__.py": "",
+            "pipeline/__init__.py": "import os\n",
             "pipeline/gen/__init__.py": "",
             "pipeline/gen/config.py": "GenConfig = 1\n",
             "pipeline/gen/trial.py": "",
@@ -67,7 +66,6 @@ def tiny(tmp_path) -> Path:
                     cmd: python -m stages.run --params params.yaml
                     deps:
                       - pipeline/__init__.py
-                      - pipeline/gen/__init__.py
                       - pipeline/gen/config.py
                       - pipeline/sim
                       - pipeline/spatial.py
@@ -101,7 +99,6 @@ def test_a_package_beyond_its_schema_is_listed_whole(tiny):
     stage.write_text(stage.read_text() + "    from pipeline.gen import trial\n")
     assert problems(tiny, tiny / "dvc.yaml") == [
         "dvc.yaml: stage 'run': add dep 'pipeline/gen' (imported: stages.run -> pipeline.gen)",
-        "dvc.yaml: stage 'run': remove dep 'pipeline/gen/__init__.py' ('pipeline/gen' covers it)",
         "dvc.yaml: stage 'run': remove dep 'pipeline/gen/config.py' ('pipeline/gen' covers it)",
     ]
     fixed = fixed_text(tiny, tiny / "dvc.yaml")
@@ -115,4 +112,12 @@ def test_an_unneeded_code_dep_is_reported(tiny):
     )
     assert problems(tiny, tiny / "dvc.yaml") == [
         "dvc.yaml: stage 'run': remove dep 'pipeline/hoi' (not imported by its cmd)"
+    ]
+
+
+def test_an_empty_init_is_left_out_until_it_has_content(tiny):
+    init = tiny / "pipeline/gen/__init__.py"
+    init.write_text("from pipeline.gen.config import GenConfig\n")
+    assert problems(tiny, tiny / "dvc.yaml") == [
+        "dvc.yaml: stage 'run': add dep 'pipeline/gen/__init__.py' (imported: stages.run -> pipeline.gen)"
     ]

@@ -1,5 +1,6 @@
 # The hoiforge DAG. Paths follow pipeline/artifacts/paths.py (a test checks they agree);
-# each stage reads params.yaml (composed from conf/) and lists only the top-level keys it reads.
+# each stage reads params.yaml (composed from conf/) and lists only the top-level keys it reads,
+# the task as task.name + task_digest (a digest of the whole task tree, see conf/config.yaml).
 #
 # Code deps (entries under pipeline/, stages/, scripts/) are what the stage's cmd imports, computed
 # by scripts/dvc_deps.py and checked by tests/test_dvc_deps.py: after adding a stage or changing
@@ -41,7 +42,8 @@ stages:
     params:
       - artifacts_root
       - seed
-      - task
+      - task.name
+      - task_digest
       - robot
       - sim
       - scene_check
@@ -80,7 +82,8 @@ stages:
       - artifacts/${task.name}/scene_check/episodes
     params:
       - artifacts_root
-      - task
+      - task.name
+      - task_digest
       - robot
       - sim
       - render_dataset
@@ -113,7 +116,8 @@ stages:
       - assets/g1
     params:
       - artifacts_root
-      - task
+      - task.name
+      - task_digest
       - robot
       - sim
       - control
@@ -148,7 +152,8 @@ stages:
       - artifacts/${task.name}/source/episode.mcap
     params:
       - artifacts_root
-      - task
+      - task.name
+      - task_digest
       - robot
       - sim
       - annotate_skills
@@ -181,7 +186,8 @@ stages:
       - artifacts/${task.name}/annotate_skills/episode.mcap
     params:
       - artifacts_root
-      - task
+      - task.name
+      - task_digest
       - robot
       - sim
       - control

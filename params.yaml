@@ -864,3 +864,4 @@ train_policy:
 profile_name: default
 seed: 0
 artifacts_root: artifacts
+task_digest: 5082c35337dc

@@ -18,6 +18,9 @@ defaults:
 
 seed: 0
 artifacts_root: artifacts
+# What DVC stages declare for the task besides task.name: one short column in `dvc exp show`
+# that changes with any task value (pipeline/config/digest.py).
+task_digest: ${hoiforge.digest:${task}}
 
 hydra:
   output_subdir: null

@@ -36,6 +36,9 @@ def repo(tmp_path_factory) -> Path:
         ["git", "-c", "user.email=ci@hoiforge", "-c", "user.name=ci", "commit", "-qm", "init"],
     ):
         subprocess.run(cmd, cwd=project, check=True, capture_output=True)
+    # The committed lock's fetch_model is current (the model is in place): cache its output so
+    # that the queue's fresh workspaces check it out rather than fetch it.
+    run_in(project, DVC, "commit", "--force", "fetch_model", check=True)
     return project
 
 
@@ -51,8 +54,8 @@ def commit(repo: Path, message: str) -> None:
 
 def test_repro_then_noop(repo):
     first = run_in(repo, DVC, "repro", check=True)
+    # fetch_model is current in the committed dvc.lock: a checkout with the model does not re-run it.
     assert ran(first) == {
-        "fetch_model",
         "scene_check",
         "render_dataset",
         "source_demo",

@@ -9,6 +9,7 @@ from pathlib import Path
 import yaml
 from omegaconf import DictConfig, OmegaConf
 
+from pipeline.config.digest import register_resolvers
 from pipeline.errors import ConfigError
 from pipeline.paths import CONF_DIR
 
@@ -27,6 +28,7 @@ def compose(overrides: list[str] | None = None, return_choices: bool = False):
     from omegaconf.errors import OmegaConfBaseException
 
     overrides = list(overrides or [])
+    register_resolvers()
     GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(str(CONF_DIR), version_base=None):

@@ -33,6 +33,8 @@ class RootConfig:
     seed: int = MISSING
     artifacts_root: str = MISSING
     task: TaskConfig = field(default_factory=TaskConfig)
+    # conf/config.yaml: the task tree's digest (pipeline/config/digest.py), what DVC stages declare
+    task_digest: str = MISSING
     robot: RobotConfig = field(default_factory=RobotConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     control: ControlConfig = field(default_factory=ControlConfig)

@@ -770,6 +770,12 @@ train_dit:
     init_strength: 0.3
     init_timing: matched
     retrieval_key_count_weight: 0.2
+  postprocess:
+    object_rest: true
+    foot_lock: true
+    contact_threshold: 0.5
+    ik_iterations: 10
+    ik_damping: 0.001
   train:
     steps: 3000
     batch_size: 32

@@ -6,10 +6,16 @@ rate included; the two models generate each held-out episode back to back, alter
 goes first, and the key-vs-dense speedup is the median over episodes with its IQR) and
 held-out MPJPE of both models. Writes benchmarks/results/dit.json.
 
+``--default-run`` instead runs the ``train_dit`` stage as a user's ``dvc repro`` does (profile
+default, task box_lift) on a fresh artifacts root that links the episodes in, and records its
+model and baselines (measured in that one run) with the commit as ``default_run`` in the same
+file, keeping its other results; ``benchmarks/tables.py`` writes the README's table from it.
+
     python -m stages.generate_demos task=box_lift       # the episodes it reads
     python benchmarks/dit.py [--profile default] [--steps 2000] [--stage generate_demos]
                              [--tasks box_lift push_button]   # default: every task with episodes
                              [--artifacts-root artifacts]
+    python benchmarks/dit.py --default-run [--task box_lift] [--profile default]
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import subprocess
 import sys
 import tempfile
 import time
@@ -29,7 +36,10 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
 from benchmarks.paired import summarize_pairs  # noqa: E402
-from benchmarks.report import write_result  # noqa: E402
+from benchmarks.provenance import provenance  # noqa: E402
+from benchmarks.report import environment, write_result  # noqa: E402
+from benchmarks.tables import DIT_COLUMNS, DIT_METHODS  # noqa: E402
+from pipeline.artifacts.atomic import write_json_atomic  # noqa: E402
 from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
@@ -124,6 +134,65 @@ def available_tasks(root: Path, stage: str) -> list[str]:
     return out
 
 
+def _commit() -> str:
+    """HEAD's hash, with ``-dirty`` when tracked files differ from it."""
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True,
+                           text=True).stdout.strip()  # fmt: skip
+    return head + ("-dirty" if dirty else "")
+
+
+def default_run(task: str, profile: str, src_root: Path, stage: str, run_root: Path | None = None) -> dict:
+    """``python -m stages.train_dit`` (profile ``profile``) on a fresh artifacts root holding a
+    link to ``src_root``'s ``stage`` episodes of ``task``; its metrics as ``default_run``.
+    ``run_root``: that root, kept (a temporary one otherwise); a second call with the same one
+    resumes its checkpoint, as ``dvc repro`` would after a sampling-only change."""
+    threads = torch.get_num_threads()  # before main() sets 1: what the stage's process gets
+    src = getattr(ArtifactPaths(src_root, task), stage).episodes
+    if not src.is_dir():
+        raise SystemExit(f"no {stage} episodes at {src}; run `python -m stages.{stage} task={task}` first")
+    with tempfile.TemporaryDirectory(prefix="dit-default-run-") as tmp:
+        root = Path(run_root or tmp)
+        dst = getattr(ArtifactPaths(root, task), stage).episodes
+        if not dst.exists():
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            dst.symlink_to(src.resolve(), target_is_directory=True)
+        t0 = time.perf_counter()
+        cmd = [sys.executable, "-m", "stages.train_dit", f"task={task}", f"profile={profile}", f"artifacts_root={root}",
+               f"train_dit.source_stage={stage}"]  # fmt: skip
+        subprocess.run(cmd, cwd=ROOT, check=True)  # torch's default threads, as a user's run
+        stage_wall = time.perf_counter() - t0
+        out = ArtifactPaths(root, task).train_dit
+        summary = json.loads(out.metrics.read_text())
+        per_task = json.loads(out.task_metrics(task).read_text())
+    rows = {m: {key: per_task[m][key] for _, key, _, _ in DIT_COLUMNS} for m in DIT_METHODS}
+    return {
+        "commit": _commit(),
+        "profile": profile,
+        "task": task,
+        "command": " ".join(["python -m stages.train_dit", f"task={task}", f"profile={profile}"]),
+        "episodes": summary["data"]["episodes"][task],
+        "data_digest": summary["data"]["digest"],
+        "train_steps": summary["train"]["steps"],
+        "resumed_from": summary["train"]["resumed_from"],
+        "final_loss": summary["train"]["final_loss"],
+        "train_wall_s": summary["train"]["total_wall_s"],
+        "stage_wall_s": stage_wall,
+        "threads": threads,
+        "sampling": summary["sampling"],
+        "postprocess": summary.get("postprocess"),
+        "dit_mpjpe_mm": rows["model"]["mpjpe_mm"],
+        "nn_mpjpe_mm": rows["nearest_neighbour"]["mpjpe_mm"],
+        "mean_mpjpe_mm": rows["mean_trajectory"]["mpjpe_mm"],
+        "dit_obj_pos_error_m": rows["model"]["obj_pos_error_m"],
+        "nn_obj_pos_error_m": rows["nearest_neighbour"]["obj_pos_error_m"],
+        "dit_foot_sliding": rows["model"]["foot_sliding"],
+        "nn_foot_sliding": rows["nearest_neighbour"]["foot_sliding"],
+        "gt_foot_sliding": per_task["ground_truth"]["foot_sliding"],
+        "methods": rows,
+    }
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="default", help="model sizes and sampler steps from this profile")
@@ -132,11 +201,23 @@ def main() -> int:
     parser.add_argument("--tasks", nargs="+", default=None, help="tasks (default: every task with episodes)")
     parser.add_argument("--artifacts-root", default=None, help="where the episodes are (default: the config's)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "dit.json"))
+    parser.add_argument("--default-run", action="store_true", help="record the default profile's stage run only")
+    parser.add_argument("--task", default="box_lift", help="--default-run: the task (dvc repro's default)")
+    parser.add_argument("--run-root", default=None, help="--default-run: keep the stage's artifacts root here")
     args = parser.parse_args()
-    torch.set_num_threads(1)
+    if not args.default_run:
+        torch.set_num_threads(1)
     cfg = validate(compose([f"profile={args.profile}"]), "conf/")
     tc = cfg.train_dit
-    root = ROOT / (args.artifacts_root or cfg.artifacts_root)
+    root = ROOT / (args.artifacts_root or cfg.artifacts_root)  # an absolute one stays as it is
+    if args.default_run:
+        previous = json.loads(Path(args.out).read_text()) if Path(args.out).is_file() else {}
+        run = default_run(args.task, args.profile, root, args.stage, args.run_root and Path(args.run_root))
+        # The file's other results keep their own provenance; this run carries its own.
+        run |= environment() | {"provenance": provenance(__file__)}
+        write_json_atomic(args.out, previous | {"default_run": run})
+        print(json.dumps({k: v for k, v in run.items() if k.endswith(("_mm", "_sliding", "_wall_s"))}))
+        return 0
     tasks = args.tasks or available_tasks(root, args.stage)
     if not tasks:
         print(f"no {args.stage} episodes under {root}; run `python -m stages.{args.stage}` first", file=sys.stderr)
@@ -188,6 +269,8 @@ def main() -> int:
         "threshold": tc.keyactions.threshold,
         "runtime": {"torch": torch.__version__, "threads": 1},
     }
+    if Path(args.out).is_file():  # the default-profile stage run is recorded by --default-run
+        result |= {k: v for k, v in json.loads(Path(args.out).read_text()).items() if k == "default_run"}
     write_result(args.out, result)
     keys = ("compression_ratio", "recon_mpjpe_mm", "speedup_vs_dense", "speedup_vs_dense_paired_iqr")
     print(json.dumps({k: result[k] for k in keys}))

@@ -72,6 +72,40 @@ def generate() -> str:
     return "\n".join(rows)
 
 
+# dit.py --default-run's columns: (heading, metric key, scale, decimals), and its methods.
+DIT_COLUMNS = (
+    ("MPJPE mm", "mpjpe_mm", 1.0, 1),
+    ("root cm", "root_pos_error_m", 100.0, 1),
+    ("object cm", "obj_pos_error_m", 100.0, 2),
+    ("waypoint xy cm", "waypoint_xy_error_m", 100.0, 1),
+    ("final target cm", "final_target_error_m", 100.0, 1),
+    ("hand contact F1", "contact_f1", 1.0, 2),
+    ("foot sliding", "foot_sliding", 1.0, 2),
+)
+DIT_METHODS = {"model": "**DiT**", "nearest_neighbour": "nearest neighbour", "mean_trajectory": "mean trajectory"}
+
+
+def dit_default_run() -> str:
+    """The default profile's train_dit stage run (``benchmarks/dit.py --default-run``), with the
+    commit and profile it came from."""
+    run = _load("dit")["default_run"]
+    ep = run["episodes"]
+    rows = [
+        f"`{run['command']}` (commit `{run['commit'][:12]}`, profile `{run['profile']}`, fresh artifacts root): "
+        f"{ep['train']} training / {ep['held_out']} held-out demos, {run['train_steps']} steps, final loss "
+        f"{run['final_loss']:.3f}, {run['train_wall_s'] / 60:.0f} min of training on {run['threads']} threads; "
+        f"ground-truth foot sliding {run['gt_foot_sliding']:.2f}.",
+        "",
+        "| task | method | " + " | ".join(c[0] for c in DIT_COLUMNS) + " |",
+        "|---|---|" + "---|" * len(DIT_COLUMNS),
+    ]
+    for method, label in DIT_METHODS.items():
+        m = run["methods"][method]
+        cells = [f"{m[key] * scale:.{digits}f}" for _, key, scale, digits in DIT_COLUMNS]
+        rows.append(f"| {run['task']} | {label} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
 TABLES: dict[str, Callable[[], str]] = {"source_demos": source_demos, "generate": generate}
 
 

@@ -38,6 +38,7 @@ from pipeline.hoi.evaluate import (
 from pipeline.hoi.generator import HoiGenerator, check_sampling, query_from_keys
 from pipeline.hoi.keyactions import extract_key_actions, report
 from pipeline.hoi.kinematics import Kinematics, write_kinematic_episode
+from pipeline.hoi.postprocess import KeyPostprocess
 from pipeline.hoi.retrieval import retrieved_keys
 from pipeline.hoi.sources import train_sources
 from pipeline.hoi.text import make_text_encoder
@@ -72,7 +73,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     gen = HoiGenerator(tc.model, tc.diffusion, tc.window, shape, norm, contexts, basis, names)
     data_fp = [(s.task, float(np.round(s.x.sum(), 6))) for s in samples]
     # What a checkpoint depends on; more steps (or another cadence) resume the same run.
-    trained = dataclasses.asdict(tc) | {"eval": None, "sampling": None}
+    trained = dataclasses.asdict(tc) | {"eval": None, "sampling": None, "postprocess": None}
     kept = ("batch_size", "lr", "weight_decay", "grad_clip", "ema_decay", "lr_schedule", "warmup_steps", "min_lr_ratio")
     trained["train"] = {k: v for k, v in trained["train"].items() if k in kept}
     fp = fingerprint(trained, data_fp, cfg.seed)
@@ -81,8 +82,9 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     print(f"train_dit: {result.steps} steps on {len(samples)} windows (resumed at {result.resumed_from}), loss {final}")
     train_info = {"steps": result.steps, "resumed_from": result.resumed_from, "windows": len(samples)}
     summary = {
-        "train": {**train_info, "final_loss": final, "wall_s": result.wall_s},
+        "train": {**train_info, "final_loss": final, "wall_s": result.wall_s, "total_wall_s": result.total_wall_s},
         "sampling": dataclasses.asdict(tc.sampling),
+        "postprocess": dataclasses.asdict(tc.postprocess),
         "data": _data_summary(sources, corpus, data_fp),
         "tasks": {},
     }
@@ -123,7 +125,9 @@ def _evaluate_task(gen: HoiGenerator, td, train_keys, tc, out, name: str) -> dic
             init = None
             if tc.sampling.init == "retrieval":
                 init = retrieved_keys(train_keys, query, tc.sampling.retrieval_key_count_weight)
-            _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode, init)
+            post = KeyPostprocess(kin, td.bodies, tc.postprocess)
+            _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode,
+                                          init, post)  # fmt: skip
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]
             slots = sorted(query.waypoints)

@@ -64,6 +64,17 @@ sampling:
   # Retrieval distance: + this x |key-count difference| / query key count (the query's length;
   # 0: the nearest-neighbour baseline's distance). 0.2: pick_drill_from_holder 42.2 -> 37.2 mm.
   retrieval_key_count_weight: 0.2
+# What generated keys go through before interpolation (pipeline/hoi/postprocess.py): the
+# object keeps its initial pose (a condition) until a hand's predicted contact first exceeds
+# contact_threshold; per foot, runs of keys whose predicted contact exceeds it get one ankle
+# pose (the initial state's for a stance it starts, else the run's mean) by leg IK; key points
+# then come from forward kinematics of the joints (what is measured is what is written).
+postprocess:
+  object_rest: true
+  foot_lock: true
+  contact_threshold: 0.5
+  ik_iterations: 10
+  ik_damping: 0.001
 train:
   steps: 3000
   batch_size: 32

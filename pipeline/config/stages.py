@@ -11,6 +11,7 @@ from pipeline.hoi.config import (
     EpisodeSource,
     HoiDataConfig,
     HoiEvalConfig,
+    PostprocessConfig,
     TextConfig,
     TrainConfig,
 )
@@ -59,6 +60,7 @@ class TrainDitConfig:
     model: DitConfig = MISSING
     diffusion: DiffusionConfig = MISSING
     sampling: SamplingConfig = MISSING
+    postprocess: PostprocessConfig = MISSING  # generated keys: object at rest, feet locked
     train: TrainConfig = MISSING
     eval: HoiEvalConfig = MISSING
 

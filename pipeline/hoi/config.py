@@ -49,6 +49,17 @@ class HoiEvalConfig:
 
 
 @dataclass
+class PostprocessConfig:
+    """What generated keys go through before interpolation (:mod:`pipeline.hoi.postprocess`)."""
+
+    object_rest: bool = MISSING  # the object keeps its initial pose until a hand first touches it
+    foot_lock: bool = MISSING  # stance feet held in place by leg IK (key points from FK either way)
+    contact_threshold: float = MISSING  # predicted contact above which a hand touches / a foot stands
+    ik_iterations: int = MISSING  # Gauss-Newton steps of the leg IK per key and leg
+    ik_damping: float = MISSING  # Levenberg-Marquardt damping of the leg IK
+
+
+@dataclass
 class TrainConfig:
     steps: int = MISSING
     batch_size: int = MISSING

@@ -5,6 +5,7 @@ autoregressively over overlapping windows."""
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -191,10 +192,19 @@ class HoiGenerator:
         return x_init, hold
 
     def generate_dense(
-        self, query: HoiQuery, sampling: SamplingConfig, seed: int, contact_mode: str, init: RetrievedInit | None = None
+        self,
+        query: HoiQuery,
+        sampling: SamplingConfig,
+        seed: int,
+        contact_mode: str,
+        init: RetrievedInit | None = None,
+        post: Callable[[HoiSequence], HoiSequence] | None = None,
     ):
-        """Key actions (``init`` as in :meth:`generate_keys`), then the dense motion at
+        """Key actions (``init`` as in :meth:`generate_keys`), passed through ``post`` when
+        given (e.g. :class:`~pipeline.hoi.footlock.FootLocker`), then the dense motion at
         ``sampling.output_hz``: (keys, dense)."""
         keys = self.generate_keys(query, sampling, seed, init)
+        if post is not None:
+            keys = post(keys)
         t = keys.t[0] + uniform_times(keys.t[-1] - keys.t[0], sampling.output_hz)
         return keys, interpolate(keys, t, contact_mode)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from pipeline.artifacts.atomic import atomic_path
 from pipeline.hoi.config import TrainConfig
@@ -29,7 +30,8 @@ class TrainResult:
     steps: int
     resumed_from: int  # step the run resumed at (0: fresh)
     losses: list[tuple[int, float]] = field(default_factory=list)  # (step, loss) logged
-    wall_s: float = 0.0
+    wall_s: float = 0.0  # this run's training time
+    total_wall_s: float = 0.0  # the checkpoint's: this run's plus the runs it resumed
 
 
 def fingerprint(*parts) -> str:
@@ -38,12 +40,20 @@ def fingerprint(*parts) -> str:
 
 
 def save_checkpoint(
-    path: Path, gen: HoiGenerator, opt, step: int, fp: str, rng: np.random.Generator, ema: torch.nn.Module | None = None
+    path: Path,
+    gen: HoiGenerator,
+    opt,
+    step: int,
+    fp: str,
+    rng: np.random.Generator,
+    ema: torch.nn.Module | None = None,
+    wall_s: float = 0.0,
 ) -> None:
     """``generator`` holds the weights that sample (the EMA ones when ``ema``); ``trained`` the
-    optimizer's own, which a resumed run continues from."""
+    optimizer's own, which a resumed run continues from; ``wall_s`` the training time of its
+    ``step`` steps."""
     state = {"generator": gen.state(), "optimizer": opt.state_dict(), "step": step, "fingerprint": fp,
-             "torch_rng": torch.get_rng_state(), "numpy_rng": rng.bit_generator.state}  # fmt: skip
+             "torch_rng": torch.get_rng_state(), "numpy_rng": rng.bit_generator.state, "wall_s": wall_s}  # fmt: skip
     if ema is not None:
         state["trained"] = state["generator"]["model"]
         state["generator"]["model"] = ema.state_dict()
@@ -91,7 +101,7 @@ def train(
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     opt = torch.optim.AdamW(gen.model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    start = 0
+    start, before_s = 0, 0.0
     ema = copy.deepcopy(gen.model) if cfg.ema_decay > 0 else None
     if cfg.resume and checkpoint.exists():
         state = load_checkpoint(checkpoint)
@@ -100,13 +110,16 @@ def train(
             if ema is not None:
                 ema.load_state_dict(state["generator"]["model"])
             opt.load_state_dict(state["optimizer"])
-            start = int(state["step"])
+            start, before_s = int(state["step"]), float(state.get("wall_s", 0.0))
             torch.set_rng_state(state["torch_rng"])
             rng.bit_generator.state = state["numpy_rng"]
     live = _live(live_dir, resume=start > 0)
     result = TrainResult(steps=start, resumed_from=start)
     t0 = time.perf_counter()
     gen.model.train()
+    # Steps, the last logged loss and the ETA on stderr (tqdm: a bar on a terminal, lines in a log).
+    bar = tqdm(total=cfg.steps, initial=start, desc="train_dit", unit="step", mininterval=5.0,
+               disable=start >= cfg.steps)  # fmt: skip
     for step in range(start + 1, cfg.steps + 1):
         idx = rng.integers(len(samples), size=cfg.batch_size)
         batch = make_batch([samples[i] for i in idx], gen.contexts, gen.normalizer, rng)
@@ -122,18 +135,22 @@ def train(
             _ema_update(ema, gen.model, cfg.ema_decay, step)
         if step % cfg.log_every == 0 or step == cfg.steps:
             result.losses.append((step, loss.item()))
+            bar.set_postfix(loss=f"{loss.item():.4f}", refresh=False)
             if live is not None:
                 live.step = step
                 live.log_metric("train/loss", loss.item())
                 live.next_step()
         if step % cfg.checkpoint_every == 0 or step == cfg.steps:
-            save_checkpoint(checkpoint, gen, opt, step, fp, rng, ema)
+            save_checkpoint(checkpoint, gen, opt, step, fp, rng, ema, before_s + time.perf_counter() - t0)
         result.steps = step
+        bar.update(1)
+    bar.close()
     if start >= cfg.steps and not checkpoint.exists():
-        save_checkpoint(checkpoint, gen, opt, start, fp, rng, ema)
+        save_checkpoint(checkpoint, gen, opt, start, fp, rng, ema, before_s)
     if live is not None:
         live.end()
     result.wall_s = time.perf_counter() - t0
+    result.total_wall_s = before_s + result.wall_s
     if ema is not None:  # the generator samples with the averaged weights
         gen.model.load_state_dict(ema.state_dict())
     gen.model.eval()

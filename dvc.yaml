@@ -265,7 +265,6 @@ stages:
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
@@ -275,7 +274,6 @@ stages:
       - pipeline/sim
       - pipeline/spatial.py
       - pipeline/task
-      - stages/__init__.py
       - stages/runner.py
       - stages/train_policy.py
       - artifacts/${task.name}/${train_policy.source_stage}/lerobot

@@ -1,7 +1,7 @@
 """`dvc exp show` compares experiments: two queued scene_check experiments with different params,
 in a scratch git repository on the smoke profile, each with its own metrics in its commit.
 
-Long (a minute or two): marked slow.
+The experiments are long (minutes): marked slow. The .gitignore check is quick.
 """
 
 from __future__ import annotations
@@ -15,9 +15,40 @@ import pytest
 
 from tests.conftest import copy_project, run_in
 
-pytestmark = pytest.mark.slow
 DVC = str(Path(sys.executable).parent / "dvc")
 GIT = ["git", "-c", "user.email=ci@hoiforge", "-c", "user.name=ci"]
+
+
+def declared(kind: str) -> list[str]:
+    """The paths dvc.yaml declares as ``kind`` (outs, metrics, plots), with params.yaml's values."""
+    import re
+
+    import yaml
+
+    from pipeline.paths import PROJECT_ROOT
+
+    params = yaml.safe_load((PROJECT_ROOT / "params.yaml").read_text())
+
+    def value(match: re.Match) -> str:
+        node = params
+        for key in match.group(1).split("."):
+            node = node[key]
+        return str(node)
+
+    stages = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]
+    paths = [e if isinstance(e, str) else next(iter(e)) for s in stages.values() for e in s.get(kind, [])]
+    return [re.sub(r"\$\{([^}]+)\}", value, p) for p in paths]
+
+
+@pytest.mark.parametrize("kind", ["metrics", "plots", "outs"])
+def test_git_tracks_metrics_and_plots_and_ignores_outputs(kind):
+    from pipeline.paths import PROJECT_ROOT
+
+    for path in (p for p in declared(kind) if p.startswith("artifacts/")):
+        # A folder output is ignored when the files in it are.
+        probe = f"{path}/file" if kind == "outs" and not Path(path).suffix else path
+        ignored = subprocess.run(["git", "check-ignore", "-q", "--no-index", probe], cwd=PROJECT_ROOT).returncode == 0
+        assert ignored == (kind == "outs"), f"{path}: {'not ' if kind == 'outs' else ''}ignored by .gitignore"
 
 
 def rows(show: list[dict]):
@@ -28,6 +59,7 @@ def rows(show: list[dict]):
             yield from rows(exp.get("revs", []))
 
 
+@pytest.mark.slow
 def test_two_queued_experiments_each_record_their_metrics(tmp_path):
     repo = copy_project(tmp_path / "project")
     run_in(repo, sys.executable, "scripts/compose_params.py", "profile=smoke", check=True)

@@ -228,6 +228,21 @@ def test_episodes_carry_body_transforms_from_their_states(generated, scenes):
         body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
         assert np.allclose(tf.pos[k, tf.names.index(name)], data.xpos[body])
     assert read_episode(trial_mcap(generated.trials, int(episode.meta.extra["trial"]))).transforms is None
+    # for Foxglove: the ego camera's frame in /tf, its calibration, the joints by name
+    cam = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "ego")
+    assert "ego" in tf.names and episode.images["ego"].fovy_deg == float(model.cam_fovy[cam])
+    mujoco.mj_forward(model, data)
+    assert np.allclose(tf.pos[k, tf.names.index("ego")], data.cam_xpos[cam])
+    with open(sorted(generated.episodes.glob("*.mcap"))[0], "rb") as f:
+        from mcap.reader import make_reader
+
+        stats = make_reader(f).get_summary().statistics.channel_message_counts
+        counts = {c.topic: stats[i] for i, c in make_reader(f).get_summary().channels.items()}
+    assert counts["/joint_states"] == len(qpos.t)
+    assert counts["/camera/ego/calibration"] == len(episode.images["ego"].t)
+    # what made it: the trial's generation settings and the rendering's
+    assert episode.meta.config["render"]["cameras"] == ["ego"]
+    assert "motion_noise" in episode.meta.config["generate_demos"]
 
 
 def test_a_solver_that_raises_rejects_only_its_trial(annotated, tmp_path, monkeypatch):

@@ -61,11 +61,11 @@ class DistanceGrid:
         """Value at the nearest grid point (``pad`` outside): a lower bound on ``f`` once
         ``resolution * sqrt(3) / 2`` is subtracted (``f`` is 1-Lipschitz)."""
         i = np.rint((points - self.origin) / self.resolution).astype(np.intp)
-        shape = np.array(self.values.shape)
-        inside = np.all((i >= 0) & (i < shape), axis=1)
-        out = np.full(len(points), self.pad, dtype=np.float32)
-        out[inside] = self.values.ravel()[i[inside] @ np.array([shape[1] * shape[2], shape[2], 1])]
-        return out
+        shape = self.values.shape
+        # Points outside read the nearest border cell: every border cell holds ``pad`` (``build``
+        # fills only cells within pad of the union, at least a cell inside the border).
+        np.clip(i, 0, np.array(shape) - 1, out=i)
+        return self.values.ravel()[i @ np.array([shape[1] * shape[2], shape[2], 1])]
 
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Interpolated distance and nearest geom id (-1: far) at body-frame ``points`` (M, 3)."""

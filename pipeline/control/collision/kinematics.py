@@ -54,7 +54,9 @@ class BatchKinematics:
                 axis = model.jnt_axis[j].copy()
                 k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
                 joints.append((t, adr, axis, k, k @ k, model.jnt_pos[j].copy(), float(model.qpos0[adr])))
-            self._steps.append((self.slot.get(parent), fixed, local, joints))
+            if np.allclose(local[1], np.eye(3), rtol=0.0, atol=0.0):
+                local = (local[0], None)  # r0 @ I is r0
+            self._steps.append((self.slot.get(parent), fixed, local, joints, _principal_hinge(joints)))
 
     def forward(self, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(B, nq) -> positions (B, nbodies, 3) and rotations (B, nbodies, 3, 3), in ``bodies`` order."""
@@ -64,13 +66,25 @@ class BatchKinematics:
         pos = np.empty((batch, len(self.bodies), 3))
         rot = np.empty((batch, len(self.bodies), 3, 3))
         eye = np.eye(3)
-        for i, (parent, fixed, (lp, lr), joints) in enumerate(self._steps):
+        for i, (parent, fixed, (lp, lr), joints, hinge) in enumerate(self._steps):
             if parent is None:
                 p0, r0 = np.broadcast_to(fixed[0], (batch, 3)), np.broadcast_to(fixed[1], (batch, 3, 3))
             else:
                 p0, r0 = pos[:, parent], rot[:, parent]
             p = p0 + r0 @ lp
-            r = r0 @ lr
+            r = r0 if lr is None else r0 @ lr
+            if hinge is not None:
+                # One hinge about a body axis through the body origin (every G1 joint): the
+                # rotation mixes two columns of r, no 3x3 products; the position stays.
+                adr, ref, a, b, sign = hinge
+                angle = qpos[:, adr] - ref
+                c, sn = np.cos(angle)[:, None], sign * np.sin(angle)[:, None]
+                out = rot[:, i]
+                out[:, :, 3 - a - b] = r[:, :, 3 - a - b]
+                out[:, :, a] = c * r[:, :, a] + sn * r[:, :, b]
+                out[:, :, b] = c * r[:, :, b] - sn * r[:, :, a]
+                pos[:, i] = p
+                continue
             for t, adr, axis, k, k2, anchor, ref in joints:
                 if t == J.mjJNT_FREE:
                     p, r = qpos[:, adr : adr + 3], quat_to_mat(qpos[:, adr + 3 : adr + 7])
@@ -98,3 +112,16 @@ class BatchKinematics:
             mujoco.mj_kinematics(self.model, d)
             pos[i], rot[i] = d.xpos[ids], d.xmat[ids].reshape(-1, 3, 3)
         return pos, rot
+
+
+def _principal_hinge(joints) -> tuple[int, float, int, int, float] | None:
+    """(qpos address, reference, columns a and b the rotation mixes, sign) for a body whose only
+    joint is a hinge about a coordinate axis with its anchor at the body origin, else None."""
+    if len(joints) != 1:
+        return None
+    t, adr, axis, _, _, anchor, ref = joints[0]
+    nonzero = np.flatnonzero(axis)
+    if t != J.mjJNT_HINGE or np.any(anchor) or len(nonzero) != 1 or abs(axis[nonzero[0]]) != 1.0:
+        return None
+    i = int(nonzero[0])
+    return adr, ref, (i + 1) % 3, (i + 2) % 3, float(np.sign(axis[i]))

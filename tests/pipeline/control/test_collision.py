@@ -263,3 +263,38 @@ def test_no_false_negatives_against_mujoco(world):
     assert truth.mean() > 0.3
     missed = np.flatnonzero(truth & ~result.collides)
     assert not len(missed), [_robot_contacts(scene, q[i]) for i in missed[:3]]
+
+
+def test_grid_borders_read_as_far(world):
+    # DistanceGrid.nearest clips outside points to the border: every border cell must be pad.
+    _, _, checker = world
+    for grid in checker.grids:
+        v = grid.values
+        faces = [v[0], v[-1], v[:, 0], v[:, -1], v[:, :, 0], v[:, :, -1]]
+        assert all(np.all(f == grid.pad) for f in faces)
+        far = grid.origin + np.array([[-1.0, 0.0, 0.0], [0.0, 50.0, 0.0], [0.0, 0.0, -3.0]])
+        np.testing.assert_array_equal(grid.nearest(far), np.full(3, grid.pad, dtype=np.float32))
+
+
+def test_self_distances_bounded_by_a_limit_are_exact_below_it(world):
+    # The world's least distance bounds the self check: below the limit the least self distance
+    # (and its pair) is the unbounded one; above it the bounded result may only be larger.
+    scene, env, checker = world
+    m = scene.model
+    rng = np.random.default_rng(11)
+    jids = [m.joint(n).id for n in scene.robot.joint_names]
+    q = np.tile(env.data.qpos, (400, 1))
+    q[:, scene.robot.qpos_adr] = rng.uniform(m.jnt_range[jids, 0], m.jnt_range[jids, 1], size=(400, 29))
+    c = checker.sphere_centres(q)
+    centre = checker.clusters.centres(c)
+    free, s1, s2 = checker.self_pairs.distances(c, centre)
+    limit = rng.uniform(-0.03, 0.05, len(q)).astype(np.float32)
+    bounded, b1, b2 = checker.self_pairs.distances(c, centre, limit=limit)
+    below = free < limit
+    assert below.sum() > 50 and (~below).sum() > 50
+    np.testing.assert_array_equal(bounded[below], free[below])
+    body = checker.spheres.robot.body  # the pair's bodies (mirror spheres may tie exactly)
+    np.testing.assert_array_equal(body[b1[below]], body[s1[below]])
+    np.testing.assert_array_equal(body[b2[below]], body[s2[below]])
+    assert np.all(bounded >= free)
+    assert (free < 0).sum() > 50  # the pose set self-collides often: the test has teeth

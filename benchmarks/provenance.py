@@ -96,6 +96,18 @@ def fingerprint(script: str | Path, root: Path = ROOT) -> str:
     return h.hexdigest()
 
 
+def file_hashes(script: str | Path, root: Path = ROOT) -> dict[str, str]:
+    """Per file of ``code_files(script)``: a short content hash (names what changed)."""
+    files = code_files(script, root)
+    return {p.relative_to(root).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()[:16] for p in files}
+
+
+def changed_files(recorded: dict[str, str], script: str | Path, root: Path = ROOT) -> list[str]:
+    """Files added, removed or edited since ``recorded`` (a result's ``file_hashes``)."""
+    now = file_hashes(script, root)
+    return sorted(f for f in set(now) | set(recorded) if now.get(f) != recorded.get(f))
+
+
 def _git(*args: str) -> str | None:
     try:
         proc = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, timeout=30)
@@ -109,7 +121,8 @@ def provenance(script: str | Path, argv: list[str] | None = None) -> dict:
     command that wrote it, the commit, the timed files that differed from it (uncommitted
     edits), and the fingerprint."""
     script = Path(script).resolve()
-    files = [p.relative_to(ROOT).as_posix() for p in code_files(script)]
+    hashes = file_hashes(script)
+    files = list(hashes)
     dirty = _git("status", "--porcelain", "--", *files)
     argv = list(sys.argv[1:] if argv is None else argv)
     rel = script.relative_to(ROOT).as_posix()
@@ -120,4 +133,5 @@ def provenance(script: str | Path, argv: list[str] | None = None) -> dict:
         "uncommitted": sorted(line[3:] for line in dirty.splitlines()) if dirty else [],
         "code_files": len(files),
         "fingerprint": fingerprint(script),
+        "file_hashes": hashes,
     }

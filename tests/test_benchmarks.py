@@ -10,7 +10,7 @@ import pytest
 from benchmarks import paired as paired_mod
 from benchmarks import tables
 from benchmarks.paired import paired, spread, summarize_pairs
-from benchmarks.provenance import code_files, fingerprint
+from benchmarks.provenance import changed_files, code_files, file_hashes, fingerprint
 
 
 class FakeClock:
@@ -100,12 +100,14 @@ def test_fingerprint_follows_imported_code_only(tmp_path):
     names = {p.relative_to(tmp_path).as_posix() for p in code_files(bench, tmp_path)}
     assert names == {"benchmarks/bench.py", "pipeline/__init__.py", "pipeline/a.py", "pipeline/b.py", "pipeline/c.py"}
     before = fingerprint(bench, tmp_path)
+    hashes = file_hashes(bench, tmp_path)
     (tmp_path / "pipeline" / "d.py").write_text("Z = 2\n")  # not imported: still fresh
     assert fingerprint(bench, tmp_path) == before
     b = tmp_path / "pipeline" / "b.py"
     b.write_text("X = 2\n")  # a transitive, lazily imported module changed
     changed = fingerprint(bench, tmp_path)
     assert changed != before
+    assert changed_files(hashes, bench, tmp_path) == ["pipeline/b.py"]
     b.write_text("X = 1\n")  # reverted: content-based, so fresh again
     assert fingerprint(bench, tmp_path) == before
 

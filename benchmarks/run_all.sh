@@ -49,7 +49,7 @@ run() {
     sim_step) $PY benchmarks/sim_step.py ${QUICK:+--blocks 6 --seconds 0.5} $(out sim_step) ;;
     # ~2 min: 20000 configurations per task, MuJoCo's verdicts as ground truth
     collision) $PY benchmarks/collision.py ${QUICK:+--configs 2000} $(out collision) ;;
-    # ~10 min: 9 scripts x 20 seeds, each episode paired with its raw replay
+    # ~5 min: 9 scripts x 20 seeds, each episode paired with its raw replay
     locomotion) $PY benchmarks/locomotion.py ${QUICK:+--seeds 1 --scripts walk_0.25,carry_box} $(out locomotion) ;;
     # ~2 min: 18 reachable palm targets in physics
     reach) $PY benchmarks/reach.py ${QUICK:+--per-band 1} $(out reach) ;;

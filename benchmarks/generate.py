@@ -189,6 +189,13 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     }
 
 
+def _fmt(x) -> str:
+    """Two decimals for a figure or a [low, high] range (None: none measured)."""
+    if x is None:
+        return "-"
+    return "-".join(f"{v:.2f}" for v in x) if isinstance(x, list) else f"{x:.2f}"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tasks", default=",".join(sorted(p.stem for p in TASKS_DIR.glob("*.yaml"))))
@@ -211,7 +218,8 @@ def main() -> None:
                 print(f"{task:24s} {r['accepted']:3d}/{r['trials']:<3d} success {r['success_rate']:.0%}  "
                       f"{r['demos_per_cpu_min']:.1f} demos/CPU-min  physics {r['physics_share']:.0%}  "
                       f"efficiency {r['efficiency']:.2f} (CPU {r['efficiency_cpu']:.2f}; paired "
-                      f"{r['efficiency_paired']}, IQR {r['efficiency_paired_iqr']}, {r['paired_trials']} pairs)  "
+                      f"{_fmt(r['efficiency_paired'])}, IQR {_fmt(r['efficiency_paired_iqr'])}, "
+                      f"{r['paired_trials']} pairs)  "
                       f"({r['failures']})")  # fmt: skip
     ok = [r for r in tasks.values() if "error" not in r]
     summary = {

@@ -148,6 +148,7 @@ def default_run(task: str, profile: str, src_root: Path, stage: str, run_root: P
     ``run_root``: that root, kept (a temporary one otherwise); a second call with the same one
     resumes its checkpoint, as ``dvc repro`` would after a sampling-only change."""
     threads = torch.get_num_threads()  # before main() sets 1: what the stage's process gets
+    commit = _commit()  # the code the stage starts with (HEAD may move during a long run)
     src = getattr(ArtifactPaths(src_root, task), stage).episodes
     if not src.is_dir():
         raise SystemExit(f"no {stage} episodes at {src}; run `python -m stages.{stage} task={task}` first")
@@ -167,7 +168,7 @@ def default_run(task: str, profile: str, src_root: Path, stage: str, run_root: P
         per_task = json.loads(out.task_metrics(task).read_text())
     rows = {m: {key: per_task[m][key] for _, key, _, _ in DIT_COLUMNS} for m in DIT_METHODS}
     return {
-        "commit": _commit(),
+        "commit": commit,
         "profile": profile,
         "task": task,
         "command": " ".join(["python -m stages.train_dit", f"task={task}", f"profile={profile}"]),

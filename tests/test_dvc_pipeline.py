@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from tests.conftest import copy_project, run_in
 
@@ -54,15 +55,11 @@ def commit(repo: Path, message: str) -> None:
 
 def test_repro_then_noop(repo):
     first = run_in(repo, DVC, "repro", check=True)
-    # fetch_model is current in the committed dvc.lock: a checkout with the model does not re-run it.
-    assert ran(first) == {
-        "scene_check",
-        "render_dataset",
-        "source_demo",
-        "annotate_skills",
-        "generate_demos",
-        "train_dit",
-    }
+    # Every stage runs but fetch_model: it is current in the committed dvc.lock and the model is in
+    # place, so a checkout with the model does not fetch it again.
+    stages = set(yaml.safe_load((repo / "dvc.yaml").read_text())["stages"])
+    assert {"scene_check", "render_dataset", "generate_demos", "train_dit"} < stages
+    assert ran(first) == stages - {"fetch_model"}
     stats = json.loads((repo / "artifacts/box_lift/generate_demos/stats.json").read_text())
     assert stats["accepted"] == stats["requested"] == 2
     metrics = json.loads((repo / "artifacts/box_lift/scene_check/metrics.json").read_text())

@@ -106,15 +106,27 @@ def load_policy_data(root: Path, cameras: list[str], cache_dir: Path, state_dim:
 
 
 def _frame_cache(ds, key, ep_ids, starts, ends, timestamps, path: Path) -> np.ndarray:
-    """The camera's frames decoded once into ``path`` (uint8 [N, H, W, 3]); reused afterwards."""
+    """The camera's frames decoded once into ``path`` (uint8 [N, H, W, 3]); reused afterwards.
+
+    Each episode is a contiguous run of frames in its video file: decoded as one range
+    (sequential decoding, no seek per frame), frame ``from_timestamp * fps`` onwards.
+    """
     if not path.is_file():
+        from torchcodec.decoders import VideoDecoder
+
         h, w, _ = ds.meta.features[key]["shape"]
         path.parent.mkdir(parents=True, exist_ok=True)
+        decoders: dict[Path, VideoDecoder] = {}
         with atomic_path(path) as tmp:
             out = np.lib.format.open_memmap(tmp, mode="w+", dtype=np.uint8, shape=(int(ends[-1]), h, w, 3))
             for e, s, t in tqdm(list(zip(ep_ids, starts, ends, strict=True)), desc=f"decode {key}", unit="ep"):
-                frames = ds._query_videos({key: timestamps[s:t].tolist()}, int(e))[key]  # [T, 3, H, W] in [0, 1]
-                out[s:t] = (frames.permute(0, 2, 3, 1).numpy() * 255.0).round().clip(0, 255).astype(np.uint8)
+                video = ds.root / ds.meta.get_video_file_path(int(e), key)
+                dec = decoders.setdefault(video, VideoDecoder(str(video), seek_mode="exact"))
+                first = round((ds.meta.episodes[int(e)][f"videos/{key}/from_timestamp"] + timestamps[s]) * ds.fps)
+                frames = dec.get_frames_in_range(first, first + int(t - s)).data  # uint8 [T, 3, H, W]
+                if frames.shape[0] != t - s:
+                    raise ArtifactError(video, f"episode {int(e)}: {frames.shape[0]} frames decoded, {t - s} expected")
+                out[s:t] = frames.permute(0, 2, 3, 1).numpy()
             out.flush()
             del out
         (path.parent / "source.json").write_text(json.dumps({"dataset": str(ds.root)}))

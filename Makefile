@@ -19,10 +19,13 @@ system:
 
 # --no-cache-dir: the locked torch and its CUDA libraries are ~6 GB; a wheel cache beside the
 # venv doubles what the install needs on disk.
-$(STAMP): requirements.lock
+$(STAMP): requirements.lock plugins/lerobot_policy_hoiforge/pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --no-cache-dir --upgrade pip
 	$(PY) -m pip install -q --no-cache-dir -r requirements.lock
+	# lerobot-train / lerobot-eval find the project's policies (flow, hoi_groot) through this
+	# LeRobot plugin distribution (docs/policy.md); editable, no dependencies of its own.
+	$(PY) -m pip install -q --no-cache-dir --no-deps --no-build-isolation -e plugins/lerobot_policy_hoiforge
 	@touch $(STAMP)
 
 deps: $(STAMP)

@@ -14,6 +14,6 @@ from pathlib import Path
 if importlib.util.find_spec("pipeline") is None:
     sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
 
-from pipeline.policy.factory import register  # noqa: E402
+from pipeline.policy.factory import register
 
 register()

@@ -48,10 +48,11 @@ from pipeline.hoi.config import EpisodeSource  # noqa: E402
 from pipeline.hoi.corpus import load_corpus  # noqa: E402
 from pipeline.hoi.dataset import Normalizer, TaskContext, key_sequence, samples_of  # noqa: E402
 from pipeline.hoi.dit.configuration_dit import DitShape  # noqa: E402
-from pipeline.hoi.generator import HoiGenerator, query_from_keys  # noqa: E402
+from pipeline.hoi.generator import HoiGenerator  # noqa: E402
 from pipeline.hoi.interpolation import interpolate  # noqa: E402
 from pipeline.hoi.keyactions import extract_key_actions, reconstruct, report  # noqa: E402
 from pipeline.hoi.kinematics import Kinematics  # noqa: E402
+from pipeline.hoi.query import query_from_keys  # noqa: E402
 from pipeline.hoi.retrieval import retrieved_keys  # noqa: E402
 from pipeline.hoi.text import make_text_encoder  # noqa: E402
 from pipeline.hoi.training import train  # noqa: E402

@@ -29,7 +29,7 @@ from pipeline.generate.run import config_digest, prepare_trials_dir, run_trials,
 from pipeline.generate.trial import REASONS, TrialRunner
 from pipeline.sim.env import SimEnv
 from pipeline.sim.scene import build_scene
-from pipeline.skills.dag import build_dag
+from pipeline.task.dag import build_dag
 from stages.runner import run_stage
 
 

@@ -14,7 +14,7 @@ from pipeline.artifacts.episode import EpisodeMeta
 from pipeline.artifacts.mcap_episode import read_episode_meta, write_episode
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.schema import RootConfig
-from pipeline.errors import ConfigError, HoiforgeError
+from pipeline.errors import HoiforgeError
 from pipeline.paths import resolve
 from pipeline.sim.env import SimEnv
 from pipeline.sim.scene import build_scene
@@ -24,15 +24,10 @@ from pipeline.sources.scripted import run_demo
 from stages.runner import run_stage, stage_params
 
 PARAMS = ("artifacts_root", "task", "robot", "sim", "control", "source_demo")
-KINDS = ("scripted", "npz", "lerobot")
 
 
 def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     sd, out = cfg.source_demo, paths.source
-    if sd.kind not in KINDS:
-        raise ConfigError(f"conf/source_demo: kind '{sd.kind}' is not one of {', '.join(KINDS)}")
-    if sd.kind != "scripted" and not sd.path:
-        raise ConfigError(f"conf/source_demo: kind '{sd.kind}' needs source_demo.path")
     scene = build_scene(cfg.robot, cfg.task, cfg.sim)
     env = SimEnv(scene)
     params = stage_params(cfg, PARAMS)

@@ -35,10 +35,11 @@ from pipeline.hoi.evaluate import (
     nearest_neighbour,
     physical_metrics,
 )
-from pipeline.hoi.generator import HoiGenerator, check_sampling, query_from_keys
+from pipeline.hoi.generator import HoiGenerator, check_sampling
 from pipeline.hoi.keyactions import extract_key_actions, report
 from pipeline.hoi.kinematics import Kinematics, write_kinematic_episode
 from pipeline.hoi.postprocess import KeyPostprocess
+from pipeline.hoi.query import query_from_keys
 from pipeline.hoi.retrieval import retrieved_keys
 from pipeline.hoi.sources import train_sources
 from pipeline.hoi.text import make_text_encoder

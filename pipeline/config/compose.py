@@ -40,7 +40,13 @@ def compose(overrides: list[str] | None = None, return_choices: bool = False):
     finally:
         GlobalHydra.instance().clear()
     choices = OmegaConf.to_container(cfg.hydra.runtime.choices)
-    with_hydra = OmegaConf.to_container(cfg, resolve=True)
+    if not cfg.get("task"):  # an empty task file composes to None; interpolations of task.* would fail
+        raise ConfigError(f"tasks/{choices.get('task')}.yaml: empty task file (a task needs name, description, ...)")
+    try:
+        with_hydra = OmegaConf.to_container(cfg, resolve=True)
+    except OmegaConfBaseException as exc:
+        key = getattr(exc, "full_key", None) or "?"
+        raise ConfigError(f"conf/: key '{key}': {str(exc).splitlines()[0]}") from None
     with_hydra.pop("hydra")
     plain: DictConfig = OmegaConf.create(with_hydra)
     return (plain, choices) if return_choices else plain

@@ -14,6 +14,6 @@ def recorded_config(cfg: Any, keys: tuple[str, ...] | None = None) -> dict[str, 
     top-level ``keys``, without :data:`MACHINE_KEYS`."""
     from omegaconf import OmegaConf
 
-    full = OmegaConf.to_container(OmegaConf.structured(cfg))
+    full = OmegaConf.to_container(OmegaConf.structured(cfg), enum_to_str=True)  # typed choices as their names
     assert isinstance(full, dict)
     return {k: v for k, v in full.items() if (keys is None or k in keys) and k not in MACHINE_KEYS}

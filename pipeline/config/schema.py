@@ -14,7 +14,6 @@ from pipeline.config.stages import (
     AnnotateSkillsConfig,
     RenderDatasetConfig,
     SceneCheckConfig,
-    SourceDemoConfig,
     TrainDitConfig,
 )
 from pipeline.control.config import ControlConfig
@@ -22,6 +21,7 @@ from pipeline.generate.config import GenerateConfig
 from pipeline.policy.config import TrainPolicyConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
+from pipeline.sources.config import SourceDemoConfig
 from pipeline.task.schema import TaskConfig
 
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from omegaconf import MISSING
 
+from pipeline.checks import positive
 from pipeline.hoi.config import (
     BpsConfig,
     EpisodeSource,
@@ -24,8 +25,8 @@ from pipeline.hoi.windows import WindowConfig
 class SceneCheckConfig:
     """``scene_check``: build the task scene and hold the home pose under joint PD."""
 
-    episodes: int = MISSING
-    duration_s: float = MISSING
+    episodes: int = positive()
+    duration_s: float = positive()
     # The robot counts as standing while the pelvis stays above this height and the
     # torso tilt below max_tilt_deg.
     min_pelvis_height: float = MISSING
@@ -63,17 +64,6 @@ class TrainDitConfig:
     postprocess: PostprocessConfig = MISSING  # generated keys: object at rest, feet locked
     train: TrainConfig = MISSING
     eval: HoiEvalConfig = MISSING
-
-
-@dataclass
-class SourceDemoConfig:
-    """``source_demo``: the task's one source demonstration, from the configured source."""
-
-    kind: str = MISSING  # scripted | npz | lerobot
-    path: str | None = None  # npz file or LeRobot dataset folder (npz / lerobot)
-    episode_index: int = 0  # lerobot
-    object: str | None = None  # task object an npz object track belongs to
-    seed: int | None = None  # layout seed for scripted demos; None: the nominal layout
 
 
 @dataclass

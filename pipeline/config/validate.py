@@ -12,6 +12,7 @@ from typing import Any
 from omegaconf import DictConfig, ListConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from pipeline.checks import first_problem
 from pipeline.config.schema import RootConfig
 from pipeline.errors import ConfigError
 from pipeline.paths import CONF_DIR, PROJECT_ROOT, TASKS_DIR
@@ -43,6 +44,10 @@ def validate(
         key = str(exc.full_key or "?")
         where = locate(key, node, source, choices, overrides)
         raise ConfigError(f"{where}: key '{key}': {_reason(exc)}") from None
+    problem = first_problem(root)
+    if problem is not None:
+        key, reason = problem
+        raise ConfigError(f"{locate(key, node, source, choices, overrides)}: key '{key}': {reason}")
     task_file = _rel(TASKS_DIR / f"{root.task.name}.yaml")
     if choices and choices.get("task") not in (None, root.task.name):
         raise ConfigError(f"{task_file}: 'name' is '{root.task.name}', expected '{choices['task']}'")
@@ -137,15 +142,18 @@ def locate(key: str, cfg: DictConfig, source: str, choices, overrides) -> str:
     for ov in overrides:
         if ov.lstrip("+~").split("=", 1)[0] == key.split("[")[0]:
             return f"command line override '{ov}'"
-    top, _, rest = key.partition(".")
+    top = key.partition(".")[0]
     if top == "task":
         name = OmegaConf.select(cfg, "task.name", default=None) or (choices or {}).get("task")
         return _rel(TASKS_DIR / f"{name}.yaml") if name else source
     if not choices:
         return source
     candidates = []
-    if choices.get(top):
-        candidates.append((CONF_DIR / top / f"{choices[top]}.yaml", rest))
+    parts = key.split("[")[0].split(".")
+    for n in range(len(parts) - 1, 0, -1):  # the deepest group first (control/locomotion, then control)
+        group = "/".join(parts[:n])
+        if choices.get(group):
+            candidates.append((CONF_DIR / group / f"{choices[group]}.yaml", key[len(group) + 1 :]))
     if choices.get("profile"):
         candidates.append((CONF_DIR / "profile" / f"{choices['profile']}.yaml", key))
     candidates.append((CONF_DIR / "config.yaml", key))

@@ -9,6 +9,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from pipeline.spatial import mat_yaw
+
 
 @dataclass
 class SkillPlan:
@@ -62,7 +64,7 @@ def world_targets(
 
 
 def world_stance(plan: SkillPlan, pos: np.ndarray, rot: np.ndarray) -> tuple[float, float, float]:
-    yaw = math.atan2(rot[1, 0], rot[0, 0])
+    yaw = mat_yaw(rot)
     c, s = math.cos(yaw), math.sin(yaw)
     x, y, dyaw = plan.stance
     return float(pos[0] + c * x - s * y), float(pos[1] + s * x + c * y), yaw + float(dyaw)

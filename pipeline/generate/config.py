@@ -7,14 +7,16 @@ from dataclasses import dataclass, field
 
 from omegaconf import MISSING
 
+from pipeline.checks import at_least, positive
+
 
 @dataclass
 class InitNoise:
     """Initial-state noise on top of the task's randomization (HumanoidMimicGen)."""
 
-    joint: float = MISSING  # rad, uniform +- on every robot hinge
-    base_xy: float = MISSING  # m, uniform +- on the base position
-    base_yaw_deg: float = MISSING
+    joint: float = at_least(0.0)  # rad, uniform +- on every robot hinge
+    base_xy: float = at_least(0.0)  # m, uniform +- on the base position
+    base_yaw_deg: float = at_least(0.0)
 
 
 @dataclass
@@ -65,23 +67,28 @@ class RenderSettings:
 class GenerateConfig:
     """``generate_demos``: HumanoidMimicGen data generation in physics."""
 
-    num_demos: int = MISSING  # accepted episodes in the dataset
-    max_trials: int = MISSING  # give up after this many attempts
-    num_workers: int = MISSING  # processes
-    shard: int = MISSING  # this job's shard (trials i with i % num_shards == shard)
-    num_shards: int = MISSING
-    motion_noise: float = MISSING  # rad, Gaussian std on the replayed upper-body targets
+    num_demos: int = positive()  # accepted episodes in the dataset
+    max_trials: int = positive()  # give up after this many attempts
+    num_workers: int = positive()  # processes
+    shard: int = at_least(0)  # this job's shard (trials i with i % num_shards == shard)
+    num_shards: int = positive()
+    motion_noise: float = at_least(0.0)  # rad, Gaussian std on the replayed upper-body targets
     init_noise: InitNoise = field(default_factory=InitNoise)
     collision_check: bool = MISSING  # sphere-model check of the walk to the switch state
     locomotion_interleaving: bool = MISSING  # False: retarget from the start stance (DexMimicGen)
     track_orientation: bool = MISSING  # palm orientation targets too (else positions only)
     palm_feedback: PalmFeedback = field(default_factory=PalmFeedback)
     level_release: LevelRelease = field(default_factory=LevelRelease)
-    settle_s: float = MISSING  # standing time after the last skill before judging
-    walk_timeout_s: float = MISSING
+    settle_s: float = at_least(0.0)  # standing time after the last skill before judging
+    walk_timeout_s: float = positive()
     stance_tolerance: StanceTolerance = field(default_factory=StanceTolerance)
     keep_rejected: bool = MISSING  # keep rejected trials' MCAP episodes (for debugging)
     render: RenderSettings = field(default_factory=RenderSettings)
+
+    def check(self) -> dict[str, str]:
+        if self.shard >= self.num_shards:
+            return {"shard": f"must be < num_shards ({self.num_shards}), got {self.shard}"}
+        return {}
 
 
 NOT_SHAPING = ("num_demos", "max_trials", "num_workers", "shard", "num_shards", "render", "keep_rejected")

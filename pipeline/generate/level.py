@@ -17,7 +17,7 @@ import numpy as np
 
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.sim.env import SimEnv
-from pipeline.sim.ids import id_mask
+from pipeline.spatial import id_mask, site_side
 
 UP = np.array([0.0, 0.0, 1.0])
 # A levelling stops when a check finds the tilt above this share of the last check's: what
@@ -108,7 +108,7 @@ class Leveller:
         hold = {t.site: t.pos for t in self.hold}
         out = []
         for t in targets:
-            if t.site.split("_")[0] not in self.sides:
+            if site_side(t.site) not in self.sides:
                 out.append(t)
                 continue
             h = hold.get(t.site, t.pos)

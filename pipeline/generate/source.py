@@ -15,7 +15,7 @@ import numpy as np
 from pipeline.artifacts.episode import Stream
 from pipeline.generate.adapt import SkillPlan
 from pipeline.sim.env import SimEnv
-from pipeline.spatial import quat_yaw
+from pipeline.spatial import mat_yaw, quat_yaw, site_side
 
 # A transfer walk (the source walked holding an object) is capped at the source walk's own
 # command magnitudes, but at least this share of the facade's caps in each component, so that
@@ -72,7 +72,7 @@ class SourceReplay:
         p_o, r_o = d.xpos[body].copy(), d.xmat[body].reshape(3, 3).copy()
         base = self.env.scene.robot.base_qpos_adr
         q = src.data[last]
-        yaw_o = math.atan2(r_o[1, 0], r_o[0, 0])
+        yaw_o = mat_yaw(r_o)
         c, s = math.cos(-yaw_o), math.sin(-yaw_o)
         dx, dy = q[base] - p_o[0], q[base + 1] - p_o[1]
         yaw_p = quat_yaw(q[base + 3 : base + 7])
@@ -136,7 +136,7 @@ class SourceReplay:
                 rot0 = d.xmat[body].reshape(3, 3).copy()
                 continue
             for ee in palms:
-                palms[ee].append(d.site_xpos[sites[ee.split("_")[0]]].copy())
+                palms[ee].append(d.site_xpos[sites[site_side(ee)]].copy())
         out = {ee: (np.asarray(p) - p[0]) @ rot0 for ee, p in palms.items()}  # rot0.T @ each row
         speed = np.max([np.linalg.norm(np.diff(p, axis=0), axis=1) for p in out.values()], axis=0) * self.state_hz
         moving = np.flatnonzero(speed > TAIL_SPEED)

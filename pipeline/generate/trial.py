@@ -17,8 +17,9 @@ import numpy as np
 from pipeline.artifacts.episode import Stream
 from pipeline.artifacts.mcap_episode import EpisodeWriter
 from pipeline.config.record import recorded_config
-from pipeline.control.facade.controller import COLLIDED, FELL, TIMEOUT, UNREACHABLE, WholeBodyController
+from pipeline.control.facade.controller import WholeBodyController
 from pipeline.control.ik.solver import PalmTarget
+from pipeline.control.status import MotionStatus
 from pipeline.generate.adapt import SkillPlan, object_pose, world_stance, world_targets
 from pipeline.generate.config import GenerateConfig, shaping_settings
 from pipeline.generate.level import STALLED, Leveller, release_step, support_points
@@ -27,8 +28,8 @@ from pipeline.generate.seeds import trial_seed
 from pipeline.generate.source import SourceReplay
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.skills.dag import SkillDAG
-from pipeline.spatial import yaw_quat
+from pipeline.spatial import site_side, yaw_quat
+from pipeline.task.dag import SkillDAG
 from pipeline.task.success import SuccessEvaluator
 
 MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this close to the source's
@@ -36,6 +37,9 @@ MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this clo
 # Failure reasons, as stats.json counts them.
 REASONS = ("ik_infeasible", "collision_planned", "collided", "fell", "walk_timeout", "dropped",
            "predicate_false", "error")  # fmt: skip
+# The reason a failed motion rejects its trial with (every status but done has one).
+MOTION_FAILURES = {MotionStatus.unreachable: "ik_infeasible", MotionStatus.collided: "collided",
+                   MotionStatus.fell: "fell", MotionStatus.timeout: "walk_timeout"}  # fmt: skip
 
 
 @dataclass
@@ -116,7 +120,7 @@ class TrialRunner:
         shifts = []
         for ee, poses in (plan.measured or plan.poses).items():
             want = (pos + rot @ poses[0][:3])[:2]
-            in_body = to_body @ (env.data.site_xpos[sites[ee.split("_")[0]]][:2] - base)
+            in_body = to_body @ (env.data.site_xpos[sites[site_side(ee)]][:2] - base)
             shifts.append(want - to_goal @ in_body - np.asarray(stance[:2]))
         shift = np.mean(shifts, axis=0)
         norm = float(np.linalg.norm(shift))
@@ -269,7 +273,7 @@ class TrialRunner:
                 p, r = frozen[plan.name]
                 want = world_targets(plan, p, r, k * step, measured=True)
                 for ee, (tp, tr) in world_targets(plan, p, r, k * step).items():
-                    err = want[ee][0] - palms[sites[ee.split("_")[0]]]
+                    err = want[ee][0] - palms[sites[site_side(ee)]]
                     o = offset.get(ee, np.zeros(3)) + gen.palm_feedback.gain * err
                     norm = float(np.linalg.norm(o))
                     if norm > gen.palm_feedback.max_offset:
@@ -389,7 +393,6 @@ class TrialRunner:
         return follow.ok or self._fail(follow, result, [*names, "level"])
 
     def _fail(self, motion, result: TrialResult, names: list[str]) -> bool:
-        result.reason = {UNREACHABLE: "ik_infeasible", COLLIDED: "collided", FELL: "fell",
-                         TIMEOUT: "walk_timeout"}.get(motion.status, "predicate_false")  # fmt: skip
+        result.reason = MOTION_FAILURES[motion.status]
         result.detail = f"{'+'.join(names)}: {motion.reason}"
         return False

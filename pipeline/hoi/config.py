@@ -6,8 +6,21 @@ training in :mod:`pipeline.hoi.training`."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 from omegaconf import MISSING
+
+from pipeline.checks import at_least, in_range, positive
+
+
+class Normalization(StrEnum):
+    per_task = "per_task"  # feature statistics per task (pipeline.hoi.dataset.Normalizer)
+    shared = "shared"  # one set for every task
+
+
+class LrSchedule(StrEnum):
+    constant = "constant"
+    cosine = "cosine"  # linear warm-up, then a cosine decay
 
 
 @dataclass
@@ -22,20 +35,20 @@ class EpisodeSource:
 class HoiDataConfig:
     hand_contact_m: float = MISSING  # palm-to-object-surface distance of a hand contact
     foot_contact_m: float = MISSING  # lowest-sole-point height of a foot contact
-    holdout_every: int = MISSING  # every n-th episode of a task is held out for evaluation
-    normalize: str = MISSING  # per_task | shared: feature statistics (pipeline.hoi.dataset.Normalizer)
+    holdout_every: int = positive()  # every n-th episode of a task is held out for evaluation
+    normalize: Normalization = MISSING
 
 
 @dataclass
 class TextConfig:
     encoder: str = MISSING  # minilm | hashing | a registered encoder
-    dim: int = MISSING
+    dim: int = positive()
 
 
 @dataclass
 class BpsConfig:
-    points: int = MISSING
-    radius: float = MISSING  # m, ball of the basis points around the object origin
+    points: int = positive()
+    radius: float = positive()  # m, ball of the basis points around the object origin
     seed: int = MISSING
 
 
@@ -45,7 +58,7 @@ class HoiEvalConfig:
     toe_height_m: float = MISSING  # ... of the toe points
     penetration_m: float = MISSING  # depth that counts a frame as penetrating
     sample_seed: int = MISSING
-    write_samples: int = MISSING  # generated episodes written per task (kinematic MCAP)
+    write_samples: int = at_least(0)  # generated episodes written per task (kinematic MCAP)
 
 
 @dataclass
@@ -61,20 +74,20 @@ class PostprocessConfig:
 
 @dataclass
 class TrainConfig:
-    steps: int = MISSING
-    batch_size: int = MISSING
-    lr: float = MISSING
+    steps: int = positive()
+    batch_size: int = positive()
+    lr: float = positive()
     weight_decay: float = MISSING
     grad_clip: float = MISSING
     # Exponential moving average of the weights (what samples and the checkpoint's generator
     # use; 0: the trained weights themselves), with the usual warm-up min(d, (1+s)/(10+s)).
-    ema_decay: float = MISSING
+    ema_decay: float = in_range(0.0, 1.0)
     # Learning rate over the run: constant, or a linear warm-up of ``warmup_steps`` then a
     # cosine decay to ``lr * min_lr_ratio`` at ``steps`` (resuming with more steps continues on
     # the longer schedule: a warm restart).
-    lr_schedule: str = MISSING
-    warmup_steps: int = MISSING
-    min_lr_ratio: float = MISSING
-    log_every: int = MISSING
-    checkpoint_every: int = MISSING
+    lr_schedule: LrSchedule = MISSING
+    warmup_steps: int = at_least(0)
+    min_lr_ratio: float = in_range(0.0, 1.0)
+    log_every: int = positive()
+    checkpoint_every: int = positive()
     resume: bool = MISSING

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from pipeline.hoi.config import Normalization
 from pipeline.hoi.keyactions import KeyActionConfig, extract_key_actions
 from pipeline.hoi.masks import condition_mask
 from pipeline.hoi.representation import HoiSequence
@@ -47,7 +48,7 @@ def samples_of(keys: HoiSequence, task: str, win: WindowConfig) -> list[Sample]:
     return out
 
 
-NORMALIZATIONS = ("per_task", "shared")
+NORMALIZATIONS = tuple(Normalization)
 
 
 @dataclass

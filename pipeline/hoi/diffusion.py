@@ -11,9 +11,9 @@ import math
 
 import torch
 
-from pipeline.hoi.dit.configuration_dit import DiffusionConfig
+from pipeline.hoi.dit.configuration_dit import DiffusionConfig, Sampler, Schedule
 
-SAMPLERS = ("ddpm", "ddim")
+SAMPLERS = tuple(Sampler)
 
 
 def make_betas(steps: int, schedule: str) -> torch.Tensor:
@@ -23,7 +23,7 @@ def make_betas(steps: int, schedule: str) -> torch.Tensor:
         s = 0.008
         f = torch.cos((torch.arange(steps + 1, dtype=torch.float64) / steps + s) / (1 + s) * math.pi / 2) ** 2
         return torch.clip(1 - f[1:] / f[:-1], 0, 0.999)
-    raise ValueError(f"diffusion.schedule '{schedule}' is not one of ['cosine', 'linear']")
+    raise ValueError(f"diffusion.schedule '{schedule}' is not one of {list(Schedule)}")
 
 
 class Diffusion:

@@ -13,16 +13,24 @@ import torch
 
 from pipeline.hoi.dataset import Normalizer, TaskContext
 from pipeline.hoi.diffusion import Diffusion
-from pipeline.hoi.dit.configuration_dit import DiffusionConfig, DitConfig, DitShape, SamplingConfig
+from pipeline.hoi.dit.configuration_dit import (
+    DiffusionConfig,
+    DitConfig,
+    DitShape,
+    InitTiming,
+    SamplingConfig,
+    SamplingInit,
+)
 from pipeline.hoi.dit.modeling_dit import DitDenoiser
 from pipeline.hoi.interpolation import interpolate, uniform_times
 from pipeline.hoi.masks import condition_mask
+from pipeline.hoi.query import HoiQuery
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
 from pipeline.hoi.retrieval import RetrievedInit, point_in_frame
 from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
 
-INITS = ("noise", "retrieval")
-INIT_TIMINGS = ("model", "retrieval", "matched")
+INITS = tuple(SamplingInit)
+INIT_TIMINGS = tuple(InitTiming)
 
 
 def check_sampling(sampling: SamplingConfig) -> None:
@@ -33,32 +41,6 @@ def check_sampling(sampling: SamplingConfig) -> None:
         raise ValueError(f"train_dit.sampling.init_timing '{sampling.init_timing}' is not one of {list(INIT_TIMINGS)}")
     if not 0.0 < sampling.init_strength <= 1.0:
         raise ValueError(f"train_dit.sampling.init_strength must be in (0, 1], got {sampling.init_strength}")
-
-
-@dataclass
-class HoiQuery:
-    """What to generate, in the global frame.
-
-    Attributes:
-        task: task name (selects the BPS); prompt: the text.
-        initial: one frame, the initial humanoid and object pose (its time is the start).
-        n_keys: number of key actions to generate (>= window keys).
-        waypoints: global key index -> object (x, y).
-        target: final object position (x, y, z).
-    """
-
-    task: str
-    prompt: str
-    initial: HoiSequence
-    n_keys: int
-    waypoints: dict[int, np.ndarray]
-    target: np.ndarray
-
-
-def query_from_keys(keys: HoiSequence, task: str, prompt: str, waypoint_every: int) -> HoiQuery:
-    """The query whose answer ``keys`` is (conditions taken from ground truth)."""
-    wps = {g: keys.obj_pos[g, :2].copy() for g in range(1, len(keys)) if g % waypoint_every == 0}
-    return HoiQuery(task, prompt, keys.take([0]), len(keys), wps, keys.obj_pos[-1].copy())
 
 
 class HoiGenerator:

@@ -3,12 +3,20 @@ rotations (back to 6D), contacts held from the previous key or linear."""
 
 from __future__ import annotations
 
+from enum import StrEnum
+
 import numpy as np
 
 from pipeline.hoi import rotation as rot
 from pipeline.hoi.representation import HoiSequence
 
-CONTACT_MODES = ("hold", "linear")
+
+class ContactMode(StrEnum):
+    hold = "hold"  # contacts hold their value between keys
+    linear = "linear"
+
+
+CONTACT_MODES = tuple(ContactMode)
 
 
 def segment_of(key_t: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

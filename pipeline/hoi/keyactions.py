@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from omegaconf import MISSING
 
-from pipeline.hoi.interpolation import interpolate
+from pipeline.hoi.interpolation import ContactMode, interpolate
 from pipeline.hoi.representation import HoiSequence
 
 
@@ -38,7 +38,7 @@ class KeyActionConfig:
     enabled: bool = MISSING  # false: every frame is a key (the dense ablation)
     threshold: float = MISSING  # max weighted error per frame inside a segment
     max_gap_s: float = MISSING  # split segments longer than this (0: no limit)
-    contact_mode: str = MISSING  # hold | linear
+    contact_mode: ContactMode = MISSING
     weights: ErrorWeights = MISSING
 
 

@@ -9,16 +9,13 @@ only the query's conditions are compared, never the rest of its motion."""
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from pipeline.hoi import rotation as rot
 from pipeline.hoi.interpolation import interpolate
+from pipeline.hoi.query import HoiQuery
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical, to_global
-
-if TYPE_CHECKING:
-    from pipeline.hoi.generator import HoiQuery
 
 
 def normalised(seq: HoiSequence, t: np.ndarray) -> np.ndarray:

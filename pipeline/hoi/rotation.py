@@ -9,21 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from pipeline.spatial import quat_to_mat
+
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     """[..., 4] wxyz (any norm) -> [..., 3, 3]."""
-    q = np.asarray(q, dtype=np.float64)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    m = np.stack(
-        [
-            1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-            2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-            2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
-        ],
-        axis=-1,
-    )  # fmt: skip
-    return m.reshape(*q.shape[:-1], 3, 3)
+    return quat_to_mat(q, normalise=True)
 
 
 def matrix_to_quat(m: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ import torch
 from tqdm import tqdm
 
 from pipeline.artifacts.atomic import atomic_path
-from pipeline.hoi.config import TrainConfig
+from pipeline.hoi.config import LrSchedule, TrainConfig
 from pipeline.hoi.dataset import Sample, make_batch
 from pipeline.hoi.generator import HoiGenerator
 
@@ -68,7 +68,7 @@ def _ema_update(ema: torch.nn.Module, model: torch.nn.Module, decay: float, step
         e.lerp_(p, 1.0 - d)
 
 
-LR_SCHEDULES = ("constant", "cosine")
+LR_SCHEDULES = tuple(LrSchedule)
 
 
 def lr_at(step: int, cfg: TrainConfig) -> float:

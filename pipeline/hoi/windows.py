@@ -19,19 +19,24 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
-from omegaconf import MISSING
 
+from pipeline.checks import at_least, positive
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical, to_global
 
 
 @dataclass
 class WindowConfig:
-    keys: int = MISSING  # tokens per window
-    overlap: int = MISSING  # tokens shared with the previous window (>= 1)
-    waypoint_every: int = MISSING  # object xy waypoint on every n-th key (global key index)
+    keys: int = positive()  # tokens per window
+    overlap: int = positive()  # tokens shared with the previous window (>= 1)
+    waypoint_every: int = positive()  # object xy waypoint on every n-th key (global key index)
     # Training only: besides the generation plan's windows, windows starting every
     # ``train_stride`` keys (prefix ``overlap``; 0: the plan's windows only).
-    train_stride: int = 0
+    train_stride: int = at_least(0, 0)
+
+    def check(self) -> dict[str, str]:
+        if self.overlap >= self.keys:
+            return {"overlap": f"must be < keys ({self.keys}), got {self.overlap}"}
+        return {}
 
 
 @dataclass

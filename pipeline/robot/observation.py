@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.spatial import quat_yaw, rotate_z
+from pipeline.spatial import quat_to_mat, quat_yaw, rotate_z
 
 
 def state_names(joint_names: list[str]) -> list[str]:
@@ -35,12 +35,7 @@ def proprioception(qpos: np.ndarray, qvel: np.ndarray, ctrl: np.ndarray, scene) 
     r = scene.robot
     a, v = r.base_qpos_adr, r.base_dof_adr
     quat = qpos[a + 3 : a + 7]
-    w, x, y, z = quat
-    rot = np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])  # fmt: skip
+    rot = quat_to_mat(quat)
     gravity = rot.T @ np.array([0.0, 0.0, -1.0])
     # MuJoCo free joint: linear velocity in world, angular velocity in the body frame.
     lin_heading = rotate_z(qvel[v : v + 3], -quat_yaw(quat))

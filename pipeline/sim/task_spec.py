@@ -21,8 +21,6 @@ GEOM_TYPES = {
     "mesh": mujoco.mjtGeom.mjGEOM_MESH,
 }
 JOINT_TYPES = {"slide": mujoco.mjtJoint.mjJNT_SLIDE, "hinge": mujoco.mjtJoint.mjJNT_HINGE}
-# Number of size entries each primitive takes (MuJoCo half-sizes).
-SIZE_LEN = {"box": 3, "sphere": 1, "capsule": 2, "cylinder": 2, "ellipsoid": 3, "mesh": 0}
 
 
 def add_floor(spec: mujoco.MjSpec, friction) -> None:
@@ -82,8 +80,6 @@ def _add_child(spec, parent, child: BodySpec, entity: EntitySpec, where: str) ->
     body = parent.add_body(name=child.name, pos=child.pos, quat=euler_deg_quat(child.euler_deg))
     if child.joint is not None:
         jt = child.joint
-        if jt.type not in JOINT_TYPES:
-            raise ConfigError(f"{where}: joint.type '{jt.type}' is not one of {sorted(JOINT_TYPES)}")
         body.add_joint(
             name=jt.name,
             type=JOINT_TYPES[jt.type],
@@ -119,10 +115,6 @@ def _add_geoms(spec, body, owner: str, geoms, entity: EntitySpec, mass, where: s
     total = sum(_volume(g) for g in solid)
     for k, g in enumerate(geoms):
         gw = f"{where}.geoms[{k}]"
-        if g.type not in GEOM_TYPES:
-            raise ConfigError(f"{gw}: type '{g.type}' is not one of {sorted(GEOM_TYPES)}")
-        if len(g.size) != SIZE_LEN[g.type]:
-            raise ConfigError(f"{gw}: size needs {SIZE_LEN[g.type]} values for a {g.type}")
         kwargs = dict(
             name=f"{owner}/{g.name}",
             type=GEOM_TYPES[g.type],
@@ -148,8 +140,6 @@ def _add_geoms(spec, body, owner: str, geoms, entity: EntitySpec, mass, where: s
         else:
             kwargs["size"] = list(g.size) + [0.0] * (3 - len(g.size))
         if entity.solimp is not None:
-            if len(entity.solimp) != 5:
-                raise ConfigError(f"{where}: solimp needs 5 values (MuJoCo's solimp)")
             kwargs["solimp"] = list(entity.solimp)
         if not g.collide:
             kwargs["density"] = 0.0

@@ -7,10 +7,10 @@ from dataclasses import asdict
 import numpy as np
 
 from pipeline.artifacts.episode import Episode
-from pipeline.skills.dag import build_dag
 from pipeline.skills.object_frames import poses_in_object, stance_in_object
 from pipeline.skills.segment import SegmentParams, apply_overrides, segment_skills
 from pipeline.skills.timeline import Timeline, build_timeline
+from pipeline.task.dag import build_dag
 
 
 def intervals(mask: np.ndarray) -> list[list[int]]:

@@ -3,16 +3,10 @@ demo generation re-targets to new object poses)."""
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 
 from pipeline.skills.timeline import Timeline
-
-
-def _quat(rot: np.ndarray) -> np.ndarray:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, rot.reshape(-1))
-    return q
+from pipeline.spatial import mat_quat
 
 
 def poses_in_object(
@@ -33,7 +27,7 @@ def poses_in_object(
         r_o, p_o = tl.obj_rot[obj][ref], tl.obj_pos[obj][ref]
         rel_p = r_o.T @ (pos_src[ee][k] - p_o)
         rel_r = r_o.T @ rot_src[ee][k]
-        rows.append(np.concatenate([rel_p, _quat(rel_r)]))
+        rows.append(np.concatenate([rel_p, mat_quat(rel_r)]))
     return np.array(rows)
 
 

@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pipeline.skills.dag import SkillDAG, SkillGraphError
 from pipeline.skills.timeline import Timeline
+from pipeline.task.dag import SkillDAG, SkillGraphError
 from pipeline.task.schema import SkillSpec
 
 

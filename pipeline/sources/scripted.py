@@ -22,7 +22,7 @@ from pipeline.control.ik.solver import PalmTarget
 from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.spatial import euler_deg_quat, quat_yaw, rotate_z
+from pipeline.spatial import euler_deg_mat, quat_yaw, rotate_z, site_side, yaw_mat
 from pipeline.task.demo import DemoStep
 from pipeline.task.success import SuccessEvaluator
 
@@ -49,18 +49,6 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
         speed = step.walk_to.max_speed if step.walk_to is not None else None
         if speed is not None and (len(speed) != 3 or min(speed) <= 0):
             raise ConfigError(f"{where}: demo.steps[{i}].walk_to.max_speed: give 3 positive values [vx, vy, yaw rate]")
-
-
-def _yaw_matrix(yaw: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _euler_matrix(euler_deg) -> np.ndarray:
-    q = euler_deg_quat(euler_deg)
-    m = np.zeros(9)
-    mujoco.mju_quat2Mat(m, q)
-    return m.reshape(3, 3)
 
 
 def _object_frame(env: SimEnv, name: str) -> tuple[np.ndarray, float]:
@@ -132,17 +120,17 @@ def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
             c.cfg.walk_to = default
     if step.reach is not None:
         pos, yaw = _object_frame(env, step.reach.object)
-        frame = _yaw_matrix(yaw)
+        frame = yaw_mat(yaw)
         orient = step.reach.orient or {}
         targets = [PalmTarget(site, pos + rotate_z(np.asarray(p, float), yaw),
-                              frame @ _euler_matrix(orient[site]) if site in orient else None)
+                              frame @ euler_deg_mat(orient[site]) if site in orient else None)
                    for site, p in step.reach.palms.items()]  # fmt: skip
         return c.reach(targets, tolerance=step.reach.tolerance)
     if step.move is not None:
         r = env.scene.robot
 
         def start(site: str) -> np.ndarray:  # from the last target: a squeeze stays a squeeze
-            measured = env.data.site_xpos[r.palm_site_ids[site.split("_")[0]]]
+            measured = env.data.site_xpos[r.palm_site_ids[site_side(site)]]
             return c.palm_targets.get(site, measured)
 
         targets = [PalmTarget(site, start(site) + np.asarray(d), c.palm_rot_targets.get(site))

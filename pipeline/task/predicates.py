@@ -20,6 +20,7 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from pipeline.errors import ConfigError
+from pipeline.task.dag import build_dag
 from pipeline.task.schema import TaskConfig
 
 
@@ -228,6 +229,7 @@ def check_task(task: TaskConfig, where: str) -> Node:
         for dep in [*skill.after, *skill.concurrent_with]:
             if dep not in skills:
                 raise ConfigError(f"{where}: skills[{i}] ({skill.name}): unknown skill '{dep}'")
+    build_dag(task.skills, where)  # duplicate names, cycles: when the task loads, before any stage runs
     objects = {o.name for o in task.objects}
     for i, ex in enumerate(task.examples):
         for name in ex.objects:

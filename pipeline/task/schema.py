@@ -8,10 +8,12 @@ predicate. Optional fields default to MuJoCo's own defaults or to "no randomizat
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from omegaconf import MISSING
 
+from pipeline.checks import at_least, ordered_range, positive
 from pipeline.task.demo import DemoSpec
 
 
@@ -19,20 +21,43 @@ def _zeros(n: int):
     return field(default_factory=lambda: [0.0] * n)
 
 
+def _no_offset():
+    return ordered_range(default_factory=lambda: [0.0, 0.0])
+
+
+class GeomType(StrEnum):
+    box = "box"
+    sphere = "sphere"
+    capsule = "capsule"
+    cylinder = "cylinder"
+    ellipsoid = "ellipsoid"
+    mesh = "mesh"
+
+
+# MuJoCo's size values per geom type (half-sizes, radius, half-length); a mesh takes its own.
+GEOM_SIZES = {GeomType.box: 3, GeomType.sphere: 1, GeomType.capsule: 2, GeomType.cylinder: 2,
+              GeomType.ellipsoid: 3, GeomType.mesh: 0}  # fmt: skip
+
+
+class JointType(StrEnum):
+    slide = "slide"
+    hinge = "hinge"
+
+
 @dataclass
 class Randomization:
     """Uniform offsets added to the nominal pose at reset: [low, high] per axis."""
 
-    x: list[float] = _zeros(2)
-    y: list[float] = _zeros(2)
-    z: list[float] = _zeros(2)
-    yaw_deg: list[float] = _zeros(2)
+    x: list[float] = _no_offset()
+    y: list[float] = _no_offset()
+    z: list[float] = _no_offset()
+    yaw_deg: list[float] = _no_offset()
 
 
 @dataclass
 class GeomSpec:
     name: str = MISSING
-    type: str = MISSING  # box | sphere | capsule | cylinder | ellipsoid | mesh
+    type: GeomType = MISSING
     size: list[float] = field(default_factory=list)  # MuJoCo half-sizes; unused for mesh
     pos: list[float] = _zeros(3)
     euler_deg: list[float] = _zeros(3)
@@ -44,6 +69,14 @@ class GeomSpec:
     # equal priorities by taking the maximum), e.g. low-friction wheels on a high-friction floor.
     priority: int = 0
 
+    def check(self) -> dict[str, str]:
+        want = GEOM_SIZES[self.type]
+        if want and len(self.size) != want:
+            return {"size": f"a {self.type} takes {want} size value(s), got {len(self.size)}"}
+        if any(v <= 0 for v in self.size):
+            return {"size": f"sizes must be > 0 (got {list(self.size)})"}
+        return {}
+
 
 @dataclass
 class SiteSpec:
@@ -54,9 +87,9 @@ class SiteSpec:
 @dataclass
 class JointSpec:
     name: str = MISSING
-    type: str = MISSING  # slide | hinge
+    type: JointType = MISSING
     axis: list[float] = MISSING
-    range: list[float] = MISSING
+    range: list[float] = ordered_range()
     stiffness: float = 0.0  # spring, N/m or Nm/rad, toward springref
     springref: float = 0.0
     damping: float = 0.0
@@ -70,7 +103,7 @@ class BodySpec:
     pos: list[float] = _zeros(3)
     euler_deg: list[float] = _zeros(3)
     joint: JointSpec | None = None
-    mass: float | None = None
+    mass: float | None = positive(None)
     geoms: list[GeomSpec] = field(default_factory=list)
     sites: list[SiteSpec] = field(default_factory=list)
 
@@ -92,8 +125,8 @@ class EntitySpec:
     name: str = MISSING
     placement: Placement = field(default_factory=Placement)
     randomize: Randomization = field(default_factory=Randomization)
-    mass: float | None = None  # total mass of the geoms, spread by volume; None: density
-    density: float = 1000.0
+    mass: float | None = positive(None)  # total mass of the geoms, spread by volume; None: density
+    density: float = positive(1000.0)
     friction: list[float] = field(default_factory=lambda: [1.0, 0.005, 0.0001])
     # Contact dimensionality of its geoms: 3 (sliding friction, MuJoCo's default), 4 (plus
     # torsional: a box held between two palms does not pivot) or 6 (plus rolling).
@@ -107,13 +140,18 @@ class EntitySpec:
     sites: list[SiteSpec] = field(default_factory=list)
     bodies: list[BodySpec] = field(default_factory=list)
 
+    def check(self) -> dict[str, str]:
+        if self.solimp is not None and len(self.solimp) != 5:
+            return {"solimp": f"needs 5 values (MuJoCo's solimp), got {len(self.solimp)}"}
+        return {}
+
 
 @dataclass
 class RobotStart:
     pos: list[float] = _zeros(2)  # base x, y in the world
     yaw_deg: float = 0.0
     randomize: Randomization = field(default_factory=Randomization)
-    joint_noise: float = 0.0  # rad, uniform +- on every hinge at reset
+    joint_noise: float = at_least(0.0, 0.0)  # rad, uniform +- on every hinge at reset
     joints: dict[str, float] = field(default_factory=dict)  # start angles replacing robot.home
 
 
@@ -129,7 +167,7 @@ class SkillSpec:
 @dataclass
 class SuccessSpec:
     predicate: Any = MISSING  # a predicate tree, see pipeline.task.predicates
-    hold_s: float = 0.0  # the predicate must hold this long to count
+    hold_s: float = at_least(0.0, 0.0)  # the predicate must hold this long to count
 
 
 @dataclass
@@ -170,7 +208,7 @@ class TaskConfig:
     name: str = MISSING
     description: str = MISSING
     prompts: list[str] = MISSING
-    horizon_s: float = MISSING
+    horizon_s: float = positive()
     robot: RobotStart = field(default_factory=RobotStart)
     fixtures: list[EntitySpec] = field(default_factory=list)
     objects: list[EntitySpec] = field(default_factory=list)

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pipeline.sim.ids import pair_mask
+from pipeline.spatial import pair_mask
 from pipeline.task import predicates as P
 
 KIND = mujoco.mjtObj

@@ -68,6 +68,60 @@ def test_malformed_task_yaml(project, body, fragments):
     _no_outputs(project)
 
 
+LIFT_SKILL = "skills:\n  - name: lift_box\n    end_effectors: [left_palm, right_palm]\n    object: box\n"
+TWO_SKILLS = (
+    "skills:\n"
+    "  - {name: a, end_effectors: [left_palm], object: box, after: [b]}\n"
+    "  - {name: b, end_effectors: [right_palm], object: box, %s}\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "fragments"),
+    [
+        (None, "", ["tasks/box_lift.yaml", "empty task file"]),
+        (
+            "size: [0.15, 0.125, 0.1]",
+            "size: [0.15, 0.125]",
+            ["tasks/box_lift.yaml", "task.objects[0].geoms[0].size", "a box takes 3"],
+        ),
+        ("pos: [-0.25, 0.0, 0.1005]", "pos: [-0.25, .nan, 0.1005]", ["task.objects[0].placement.pos[1]", "finite"]),
+        (LIFT_SKILL, TWO_SKILLS % "after: [a]", ["tasks/box_lift.yaml", "skills", "precedence cycle among a, b"]),
+    ],
+    ids=["empty", "geom-size-count", "nan-placement", "skill-cycle"],
+)
+def test_bad_values_in_task(project, old, new, fragments):
+    """Caught when the task loads: scene_check (which reads no input) writes nothing. The
+    rest of the value checks run in-process: tests/pipeline/config/test_config_tree.py."""
+    path = project / "tasks" / "box_lift.yaml"
+    text = path.read_text()
+    if old is not None:
+        assert old in text
+    path.write_text(new if old is None else text.replace(old, new, 1))
+    proc = run_in(project, PY, "-m", "stages.scene_check", "profile=smoke")
+    assert proc.returncode == 2, proc.stderr
+    _one_line_error(proc, *fragments)
+    _no_outputs(project)
+
+
+@pytest.mark.parametrize(
+    ("stage", "override", "fragments"),
+    [
+        ("generate_demos", "generate_demos.num_demos=0", ["generate_demos.num_demos", "must be > 0 (got 0)"]),
+        ("generate_demos", "generate_demos.motion_noise=nan", ["generate_demos.motion_noise", "finite"]),
+        ("train_dit", "train_dit.train.steps=0", ["train_dit.train.steps", "must be > 0"]),
+    ],
+    ids=["zero-demos", "nan-override", "zero-steps"],
+)
+def test_bad_values_in_stage_config(project, stage, override, fragments):
+    """Checked at validation, before the stage opens its (here absent) inputs."""
+    proc = run_in(project, PY, "-m", f"stages.{stage}", "profile=smoke", override)
+    assert proc.returncode == 2, proc.stderr
+    line = _one_line_error(proc, f"command line override '{override}'", *fragments)
+    assert "missing input" not in line
+    _no_outputs(project)
+
+
 def test_unknown_predicate_in_task(project):
     text = (project / "tasks" / "push_button.yaml").read_text()
     (project / "tasks" / "push_button.yaml").write_text(

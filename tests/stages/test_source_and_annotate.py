@@ -14,8 +14,8 @@ from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.control.ik.solver import PalmTarget, WholeBodyIK
 from pipeline.robot.action import UPPER_BODY_JOINTS
 from pipeline.sim.env import SimEnv
-from pipeline.skills.dag import SkillGraphError
 from pipeline.sources.npz_motion import Motion, save_motion
+from pipeline.task.dag import SkillGraphError
 from stages import annotate_skills, source_demo
 from tests.conftest import load_config
 

@@ -13,22 +13,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from pipeline.spatial import quat_to_mat
+
 J = mujoco.mjtJoint
 SMALL = 8  # batches up to this size use mj_kinematics (about 20 us a configuration)
-
-
-def quat_to_mat(q: np.ndarray) -> np.ndarray:
-    """(..., 4) wxyz quaternions (normalised here) -> (..., 3, 3) rotation matrices."""
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        -2,
-    )
 
 
 class BatchKinematics:
@@ -47,7 +35,7 @@ class BatchKinematics:
             if parent not in self.slot and model.body_weldid[parent] != 0:
                 raise ValueError(f"body '{model.body(b).name}': parent is neither in the set nor fixed")
             fixed = (ref.xpos[parent].copy(), ref.xmat[parent].reshape(3, 3).copy())
-            local = (model.body_pos[b].copy(), quat_to_mat(model.body_quat[b].copy()))
+            local = (model.body_pos[b].copy(), quat_to_mat(model.body_quat[b].copy(), normalise=True))
             joints = []
             for j in range(model.body_jntadr[b], model.body_jntadr[b] + model.body_jntnum[b]):
                 t, adr = int(model.jnt_type[j]), int(model.jnt_qposadr[j])
@@ -87,7 +75,7 @@ class BatchKinematics:
                 continue
             for t, adr, axis, k, k2, anchor, ref in joints:
                 if t == J.mjJNT_FREE:
-                    p, r = qpos[:, adr : adr + 3], quat_to_mat(qpos[:, adr + 3 : adr + 7])
+                    p, r = qpos[:, adr : adr + 3], quat_to_mat(qpos[:, adr + 3 : adr + 7], normalise=True)
                 elif t == J.mjJNT_HINGE:
                     a = qpos[:, adr] - ref
                     turn = eye + np.sin(a)[:, None, None] * k + (1.0 - np.cos(a))[:, None, None] * k2
@@ -98,7 +86,7 @@ class BatchKinematics:
                     p = p + (r @ axis) * (qpos[:, adr] - ref)[:, None]
                 else:  # ball: rotation about the anchor
                     hinge = p + r @ anchor
-                    r = r @ quat_to_mat(qpos[:, adr : adr + 4])
+                    r = r @ quat_to_mat(qpos[:, adr : adr + 4], normalise=True)
                     p = hinge - r @ anchor
             pos[:, i], rot[:, i] = p, r
         return pos, rot

@@ -17,12 +17,10 @@ import numpy as np
 
 from pipeline.control.ik.solver import IKResult, PalmTarget, WholeBodyIK
 from pipeline.control.locomotion import LocomotionController
+from pipeline.control.status import COLLIDED, DONE, FELL, TIMEOUT, UNREACHABLE
 from pipeline.robot.action import ACTION_DIM, UPPER_BODY_JOINTS, HybridAction
 from pipeline.sim.env import SimEnv
-from pipeline.sim.ids import id_mask
-from pipeline.spatial import quat_yaw
-
-DONE, FELL, COLLIDED, TIMEOUT, UNREACHABLE = "done", "fell", "collided", "timeout", "unreachable"
+from pipeline.spatial import id_mask, quat_yaw
 
 
 @dataclass

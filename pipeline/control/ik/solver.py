@@ -30,6 +30,7 @@ from pipeline.control.ik.conversion import StateMap
 from pipeline.control.placo_model import CACHE as PAIRS_CACHE
 from pipeline.control.placo_model import load_placo_robot
 from pipeline.paths import resolve
+from pipeline.spatial import site_side
 
 FEET = ("left_foot", "right_foot")
 
@@ -117,7 +118,7 @@ class WholeBodyIK:
         arms = sorted(n for n in links if re.fullmatch(sc.arm_links, n))
         body = sorted(n for n in links if re.fullmatch(sc.body_links, n))
         pairs = [[a, b] for a in arms for b in body]
-        pairs += [[a, b] for a in arms for b in arms if a < b and a.split("_")[0] != b.split("_")[0]]
+        pairs += [[a, b] for a in arms for b in arms if a < b and site_side(a) != site_side(b)]
         text = json.dumps(pairs)
         path = resolve(PAIRS_CACHE) / f"ik-pairs-{hashlib.sha256(text.encode()).hexdigest()[:16]}.json"
         if not path.exists():
@@ -151,7 +152,7 @@ class WholeBodyIK:
         the balance joints that follow them (none with the floating base, where they are free)
         and the displacement groups among the free joints (pattern, weight, names: each joint
         in the first group it matches); cached per joint set and targeted sides."""
-        sides = frozenset(t.site.split("_")[0] for t in targets)
+        sides = frozenset(site_side(t.site) for t in targets)
         key = (joint_set.name, sides)
         if key not in self._layouts:
             idle = [p for side, p in self.cfg.arm_joints.items() if side not in sides]

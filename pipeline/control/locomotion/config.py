@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 from omegaconf import MISSING
 
+from pipeline.checks import ordered_range
+
 
 @dataclass
 class GaitConfig:
@@ -95,7 +97,7 @@ class HipHingeConfig:
 
 @dataclass
 class StandConfig:
-    pelvis_height_range: list[float] = MISSING  # m, commanded pelvis heights are clipped to it
+    pelvis_height_range: list[float] = ordered_range()  # m, commanded pelvis heights are clipped to it
     pelvis_height_rate: float = MISSING  # m/s, slew rate of the pelvis height target
     walk_pelvis_height_min: float = MISSING  # m, below it walking commands are ignored
     pelvis_height_ki: float = MISSING  # 1/s, integral gain on the measured height error (standing)

@@ -10,17 +10,7 @@ import numpy as np
 
 from pipeline.control.placo_model import PLACO_BASE_OFFSET
 from pipeline.sim.scene import RobotIndex
-
-
-def quat_to_mat(w: float, x: float, y: float, z: float) -> np.ndarray:
-    """Rotation matrix of a unit quaternion given as w, x, y, z."""
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+from pipeline.spatial import quat_to_mat
 
 
 class StateSync:
@@ -55,7 +45,7 @@ class StateSync:
         q[self.placo_q] = data.qpos[self.mj_q]
         # pinocchio wants the free-flyer linear velocity in the base frame (MuJoCo: world);
         # the angular velocity is in the base frame in both.
-        qd[0:3] = quat_to_mat(w, x, y, z).T @ data.qvel[b : b + 3]
+        qd[0:3] = quat_to_mat([w, x, y, z]).T @ data.qvel[b : b + 3]
         qd[3:6] = data.qvel[b + 3 : b + 6]
         qd[self.placo_v] = data.qvel[self.mj_v]
         self.robot.state.q = q

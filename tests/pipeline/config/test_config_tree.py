@@ -11,7 +11,7 @@ from omegaconf import OmegaConf
 
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.validate import validate
-from pipeline.errors import ConfigError
+from pipeline.errors import ConfigError, HoiforgeError
 from pipeline.paths import CONF_DIR, PROJECT_ROOT
 from tests.conftest import load_config
 
@@ -151,3 +151,106 @@ def test_errors_are_one_line():
     with pytest.raises(ConfigError) as info:
         validate(cfg, "params.yaml")
     assert "\n" not in str(info.value)
+
+
+def _set(path: str, value):
+    def mutate(cfg):
+        parent, _, leaf = path.rpartition(".")
+        node = OmegaConf.select(cfg, parent)
+        if leaf.endswith("]"):
+            leaf, index = leaf[:-1].split("[")
+            node[leaf][int(index)] = value
+        else:
+            node[leaf] = value
+
+    return mutate
+
+
+NAN, INF = float("nan"), float("inf")
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "where", "reason"),
+    [
+        ("task.objects[0].placement.pos[2]", NAN, "tasks/box_lift.yaml", "not a finite number (nan)"),
+        ("task.fixtures[0].placement.yaw_deg", INF, "tasks/box_lift.yaml", "not a finite number (inf)"),
+        ("task.fixtures[0].geoms[0].size[1]", INF, "tasks/box_lift.yaml", "not a finite number"),
+        ("task.objects[0].mass", NAN, "tasks/box_lift.yaml", "not a finite number"),
+        ("task.objects[0].mass", -1.5, "tasks/box_lift.yaml", "must be > 0 (got -1.5)"),
+        ("task.objects[0].density", 0.0, "tasks/box_lift.yaml", "must be > 0"),
+        ("task.horizon_s", 0.0, "tasks/box_lift.yaml", "must be > 0"),
+        ("task.objects[0].geoms[0].size", [0.1], "tasks/box_lift.yaml", "a box takes 3 size value(s), got 1"),
+        ("task.objects[0].geoms[0].size", [0.1, -0.1, 0.1], "tasks/box_lift.yaml", "sizes must be > 0"),
+        ("task.objects[0].randomize.x", [0.01, -0.01], "tasks/box_lift.yaml", "low > high (got [0.01, -0.01])"),
+        ("task.objects[0].randomize.yaw_deg", [1.0], "tasks/box_lift.yaml", "expected [low, high], got 1"),
+        ("generate_demos.num_demos", 0, "conf/generate_demos/default.yaml", "must be > 0 (got 0)"),
+        ("generate_demos.max_trials", -3, "conf/generate_demos/default.yaml", "must be > 0 (got -3)"),
+        ("generate_demos.num_workers", 0, "conf/generate_demos/default.yaml", "must be > 0"),
+        ("generate_demos.shard", 1, "conf/generate_demos/default.yaml", "must be < num_shards (1), got 1"),
+        ("generate_demos.motion_noise", NAN, "conf/generate_demos/default.yaml", "not a finite number"),
+        ("generate_demos.init_noise.joint", -0.1, "conf/generate_demos/default.yaml", "must be >= 0.0"),
+        ("scene_check.episodes", 0, "conf/scene_check/default.yaml", "must be > 0"),
+        ("scene_check.duration_s", -1.0, "conf/scene_check/default.yaml", "must be > 0"),
+        ("train_dit.train.batch_size", 0, "conf/train_dit/default.yaml", "must be > 0"),
+        ("train_dit.train.ema_decay", 1.5, "conf/train_dit/default.yaml", "must be in [0.0, 1.0]"),
+        ("train_dit.sampling.init_strength", 0.0, "conf/train_dit/default.yaml", "must be in (0.0, 1.0]"),
+        ("train_dit.window.overlap", 8, "conf/train_dit/default.yaml", "must be < keys (8), got 8"),
+        ("train_dit.data.holdout_every", 0, "conf/train_dit/default.yaml", "must be > 0"),
+        ("sim.physics_hz", 0, "conf/sim/default.yaml", "must be > 0"),
+        ("control.locomotion.stand.pelvis_height_range", [0.8, 0.4], "conf/control/locomotion/default.yaml",
+         "low > high"),
+        ("source_demo.kind", "video", "conf/source_demo/default.yaml",
+         "Invalid value 'video', expected one of [scripted, npz, lerobot]"),
+        ("source_demo.kind", "npz", "conf/source_demo/default.yaml", "needs a path"),
+        ("train_dit.sampling.init", "nearest", "conf/train_dit/default.yaml", "expected one of [noise, retrieval]"),
+        ("train_dit.sampling.init_timing", "mixed", "conf/train_dit/default.yaml",
+         "expected one of [model, retrieval, matched]"),
+        ("train_dit.sampling.sampler", "euler", "conf/train_dit/default.yaml", "expected one of [ddpm, ddim]"),
+        ("train_dit.diffusion.schedule", "sigmoid", "conf/train_dit/default.yaml", "expected one of [cosine, linear]"),
+        ("train_dit.train.lr_schedule", "step", "conf/train_dit/default.yaml", "expected one of [constant, cosine]"),
+        ("train_dit.data.normalize", "global", "conf/train_dit/default.yaml", "expected one of [per_task, shared]"),
+        ("train_dit.keyactions.contact_mode", "cubic", "conf/train_dit/default.yaml", "expected one of [hold, linear]"),
+        ("sim.integrator", "rk45", "conf/sim/default.yaml", "expected one of [euler, implicitfast, rk4]"),
+        ("task.objects[0].geoms[0].type", "cone", "tasks/box_lift.yaml", "Invalid value 'cone'"),
+        ("task.objects[0].solimp", [0.9, 0.95], "tasks/box_lift.yaml", "needs 5 values"),
+    ],
+)  # fmt: skip
+def test_bad_values_name_file_key_and_value(key, value, where, reason):
+    from pipeline.config.compose import compose
+
+    cfg, choices = compose(["profile=smoke"], return_choices=True)
+    _set(key, value)(cfg)
+    with pytest.raises(ConfigError) as info:
+        validate(cfg, "conf/", choices=choices)
+    message = str(info.value)
+    assert message.startswith(f"{where}: key '{key}': ") and reason in message, message
+
+
+def test_bad_value_in_an_override_names_the_override():
+    from pipeline.config.compose import compose
+
+    override = "generate_demos.settle_s=-inf"
+    cfg, choices = compose(["profile=smoke", override], return_choices=True)
+    expected = rf"^command line override '{override}': key 'generate_demos.settle_s': not a finite number"
+    with pytest.raises(ConfigError, match=expected):
+        validate(cfg, "conf/", choices=choices, overrides=[override])
+
+
+@pytest.mark.parametrize(
+    ("skills", "reason"),
+    [
+        ([{"name": "a", "after": ["b"]}, {"name": "b", "after": ["a"]}], "precedence cycle among a, b"),
+        ([{"name": "a", "after": ["a"]}], "precedence cycle among a"),
+        ([{"name": "a"}, {"name": "b", "after": ["z"]}], "skills[1] (b): unknown skill 'z'"),
+        ([{"name": "a", "concurrent_with": ["q"]}], "skills[0] (a): unknown skill 'q'"),
+        ([{"name": "a"}, {"name": "a"}], "duplicate skill names"),
+        ([{"name": "a", "after": ["b"], "concurrent_with": ["b"]}, {"name": "b"}], "both after and concurrent"),
+    ],
+    ids=["cycle", "self-loop", "unknown-after", "unknown-concurrent", "duplicate", "after-and-concurrent"],
+)
+def test_skill_graph_is_checked_when_the_task_loads(skills, reason):
+    cfg = _base()
+    cfg.task.skills = [{"end_effectors": ["left_palm"], "object": "box", **s} for s in skills]
+    with pytest.raises(HoiforgeError, match=r"^tasks/box_lift.yaml: skills") as info:
+        validate(cfg, "params.yaml")
+    assert reason in str(info.value)

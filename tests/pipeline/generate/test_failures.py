@@ -42,3 +42,16 @@ def test_a_drill_left_on_the_table_is_not_dropped(env):
     start = env.data.qpos[env.scene.entities["drill"].free_qpos_adr :][:7].copy()
     _place(env, start[:3], start[3:7])
     assert TrialRunner._why_false(SimpleNamespace(env=env)) == "predicate_false"
+
+
+def test_every_failed_motion_status_has_a_counted_reason():
+    """A failed walk, reach or follow rejects its trial with a reason stats.json counts: no
+    status falls through to a default (a new status must be given its reason)."""
+    from pipeline.control.status import MotionStatus
+    from pipeline.generate.trial import MOTION_FAILURES, REASONS
+
+    failed = {s for s in MotionStatus if s != MotionStatus.done}
+    assert set(MOTION_FAILURES) == failed
+    assert set(MOTION_FAILURES.values()) <= set(REASONS)
+    assert len(set(MOTION_FAILURES.values())) == len(failed)  # each tells its own story
+    assert MotionStatus.done not in MOTION_FAILURES

@@ -9,8 +9,9 @@ from hoi_synth import piecewise_linear, tiny_generator
 from pipeline.hoi.config import TrainConfig
 from pipeline.hoi.dataset import make_batch
 from pipeline.hoi.dit.configuration_dit import SamplingConfig
-from pipeline.hoi.generator import HoiGenerator, query_from_keys
+from pipeline.hoi.generator import HoiGenerator
 from pipeline.hoi.masks import condition_mask
+from pipeline.hoi.query import query_from_keys
 from pipeline.hoi.training import load_checkpoint, lr_at, train
 from pipeline.hoi.windows import Window
 

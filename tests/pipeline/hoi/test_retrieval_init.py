@@ -9,7 +9,7 @@ import torch
 from hoi_synth import piecewise_linear, tiny_generator
 
 from pipeline.hoi.dit.configuration_dit import SamplingConfig
-from pipeline.hoi.generator import query_from_keys
+from pipeline.hoi.query import query_from_keys
 from pipeline.hoi.representation import PlanarFrame, to_canonical, to_global
 from pipeline.hoi.retrieval import conditioning, key_clock, query_conditioning, resample_keys, retrieved_keys
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.skills.dag import SkillGraphError, build_dag
 from pipeline.skills.segment import SegmentParams, apply_overrides, segment_skills
 from pipeline.skills.timeline import Timeline
+from pipeline.task.dag import SkillGraphError, build_dag
 from pipeline.task.schema import SkillSpec
 
 P = SegmentParams(contact_dist=0.01, rest_speed=0.02, min_rest=5, min_gap=2, walk_speed=0.05)

@@ -50,8 +50,10 @@ def build_dag(skills: list[SkillSpec], where: str) -> SkillDAG:
     edges = set()
     for s in skills:
         for dep in s.after:
+            if dep == s.name:
+                raise SkillGraphError(f"{where}: skills: precedence cycle among {dep} (after itself)")
             if find(dep) == find(s.name):
-                raise SkillGraphError(f"{where}: skill '{s.name}' is both after and concurrent with '{dep}'")
+                raise SkillGraphError(f"{where}: skills: '{s.name}' is both after and concurrent with '{dep}'")
             for a in groups[find(dep)]:
                 for b in groups[find(s.name)]:
                     edges.add((a, b))

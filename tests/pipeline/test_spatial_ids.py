@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.sim.ids import id_mask, pair_mask
+from pipeline.spatial import id_mask, pair_mask
 
 
 def test_id_mask_leaves_out_none_ids():

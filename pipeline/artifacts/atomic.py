@@ -130,13 +130,6 @@ def write_text_atomic(path: str | os.PathLike[str], text: str, encoding: str = "
     return Path(path)
 
 
-def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Writes ``data`` to ``path`` atomically. Returns ``path`` as a ``Path``."""
-    with atomic_path(path) as tmp:
-        tmp.write_bytes(data)
-    return Path(path)
-
-
 def write_json_atomic(path: str | os.PathLike[str], obj: Any, *, allow_nan: bool = False) -> Path:
     """Writes ``obj`` as canonical JSON (see :func:`dumps_json`) to ``path`` atomically.
 

@@ -10,7 +10,7 @@ from enum import StrEnum
 
 from omegaconf import MISSING
 
-from pipeline.checks import at_least, in_range, positive
+from pipeline.checks import at_least, constrained, in_range, positive
 
 
 class Normalization(StrEnum):
@@ -39,9 +39,16 @@ class HoiDataConfig:
     normalize: Normalization = MISSING
 
 
+def _registered_encoder(name: str) -> str | None:
+    from pipeline.hoi.text import encoder_names
+
+    names = encoder_names()
+    return None if name in names else f"unknown text encoder '{name}' (registered: {', '.join(names)})"
+
+
 @dataclass
 class TextConfig:
-    encoder: str = MISSING  # minilm | hashing | a registered encoder
+    encoder: str = constrained(_registered_encoder)  # minilm | hashing | registered (pipeline.hoi.text)
     dim: int = positive()
 
 

@@ -48,9 +48,6 @@ def samples_of(keys: HoiSequence, task: str, win: WindowConfig) -> list[Sample]:
     return out
 
 
-NORMALIZATIONS = tuple(Normalization)
-
-
 @dataclass
 class Normalizer:
     """Per-channel standardization, with statistics per task (std floored so constant channels
@@ -63,8 +60,7 @@ class Normalizer:
 
     @classmethod
     def fit(cls, samples: list[Sample], mode: str = "per_task", floor: float = 1e-2) -> Normalizer:
-        if mode not in NORMALIZATIONS:
-            raise ValueError(f"train_dit.data.normalize '{mode}' is not one of {list(NORMALIZATIONS)}")
+        mode = Normalization(mode)
         tasks = list(dict.fromkeys(s.task for s in samples))
 
         def stats(xs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

@@ -13,8 +13,6 @@ import torch
 
 from pipeline.hoi.dit.configuration_dit import DiffusionConfig, Sampler, Schedule
 
-SAMPLERS = tuple(Sampler)
-
 
 def make_betas(steps: int, schedule: str) -> torch.Tensor:
     if schedule == "linear":
@@ -75,8 +73,7 @@ class Diffusion:
         ``x_init``'s, as the condition is, but not shown to the model as condition (its mask
         input stays what training showed it), so the sample keeps them exactly.
         """
-        if sampler not in SAMPLERS:
-            raise ValueError(f"sampler '{sampler}' is not one of {SAMPLERS}")
+        sampler = Sampler(sampler)
         if not 0.0 < strength <= 1.0:
             raise ValueError(f"sampling strength must be in (0, 1], got {strength}")
         if hold is not None and x_init is None:

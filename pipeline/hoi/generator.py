@@ -29,16 +29,10 @@ from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
 from pipeline.hoi.retrieval import RetrievedInit, point_in_frame
 from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
 
-INITS = tuple(SamplingInit)
-INIT_TIMINGS = tuple(InitTiming)
-
 
 def check_sampling(sampling: SamplingConfig) -> None:
     """Fail on a sampling init the generator does not know (before any data is loaded)."""
-    if sampling.init not in INITS:
-        raise ValueError(f"train_dit.sampling.init '{sampling.init}' is not one of {list(INITS)}")
-    if sampling.init_timing not in INIT_TIMINGS:
-        raise ValueError(f"train_dit.sampling.init_timing '{sampling.init_timing}' is not one of {list(INIT_TIMINGS)}")
+    SamplingInit(sampling.init), InitTiming(sampling.init_timing)  # raise on a name they do not know
     if not 0.0 < sampling.init_strength <= 1.0:
         raise ValueError(f"train_dit.sampling.init_strength must be in (0, 1], got {sampling.init_strength}")
 

@@ -16,9 +16,6 @@ class ContactMode(StrEnum):
     linear = "linear"
 
 
-CONTACT_MODES = tuple(ContactMode)
-
-
 def segment_of(key_t: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Segment index ``i`` (between keys i and i+1) and fraction ``u`` in [0, 1] per query time.
 
@@ -36,8 +33,7 @@ def segment_of(key_t: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 def interpolate(keys: HoiSequence, t: np.ndarray, contact_mode: str = "hold") -> HoiSequence:
     """The sequence at times ``t`` [M] from the key frames ``keys`` (times non-decreasing)."""
-    if contact_mode not in CONTACT_MODES:
-        raise ValueError(f"contact_mode '{contact_mode}' is not one of {CONTACT_MODES}")
+    contact_mode = ContactMode(contact_mode)  # a bad name fails here, not as a silent "linear"
     t = np.asarray(t, dtype=np.float64)
     if len(keys) == 1:
         held = keys.take(np.zeros(len(t), dtype=int))

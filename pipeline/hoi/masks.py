@@ -38,8 +38,3 @@ def condition_mask(w: Window, k: int, layout: FeatureLayout, waypoint_every: int
     if w.is_last:
         mask[k - 1, object_pos_channels(layout)] = 1.0
     return mask
-
-
-def masked_condition(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """The condition of ground-truth tokens ``x``: its values where masked, 0 elsewhere."""
-    return np.where(mask > 0, x, 0.0).astype(np.float32)

@@ -98,10 +98,3 @@ def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
 def slerp_6d(a: np.ndarray, b: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Interpolate 6D rotations [..., 6] by slerp between their rotations, back to 6D."""
     return quat_to_6d(slerp(sixd_to_quat(a), sixd_to_quat(b), u))
-
-
-def angle_between(m0: np.ndarray, m1: np.ndarray) -> np.ndarray:
-    """Geodesic angle (rad) between rotations [..., 3, 3]."""
-    rel = np.swapaxes(m0, -1, -2) @ m1
-    cos = (np.trace(rel, axis1=-2, axis2=-1) - 1.0) / 2.0
-    return np.arccos(np.clip(cos, -1.0, 1.0))

@@ -90,6 +90,10 @@ def register_encoder(name: str, factory: Callable[[int], TextEncoder]) -> None:
     _ENCODERS[name] = factory
 
 
+def encoder_names() -> list[str]:
+    return sorted(_ENCODERS)
+
+
 def make_text_encoder(name: str, dim: int) -> CachedEncoder:
     if name not in _ENCODERS:
         raise ValueError(f"text encoder '{name}' is not one of {sorted(_ENCODERS)}")

@@ -68,14 +68,9 @@ def _ema_update(ema: torch.nn.Module, model: torch.nn.Module, decay: float, step
         e.lerp_(p, 1.0 - d)
 
 
-LR_SCHEDULES = tuple(LrSchedule)
-
-
 def lr_at(step: int, cfg: TrainConfig) -> float:
     """Learning rate of optimizer step ``step`` (1-based) under ``cfg.lr_schedule``."""
-    if cfg.lr_schedule not in LR_SCHEDULES:
-        raise ValueError(f"train_dit.train.lr_schedule '{cfg.lr_schedule}' is not one of {list(LR_SCHEDULES)}")
-    if cfg.lr_schedule == "constant":
+    if LrSchedule(cfg.lr_schedule) == LrSchedule.constant:
         return cfg.lr
     if step <= cfg.warmup_steps:
         return cfg.lr * step / max(cfg.warmup_steps, 1)

@@ -16,12 +16,3 @@ def contact_prf(pred: np.ndarray, gt: np.ndarray) -> dict[str, float]:
     recall = tp / n_gt if n_gt else float(n_pred == 0)
     f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
     return {"precision": precision, "recall": recall, "f1": f1}
-
-
-def hand_contacts(hand_points: np.ndarray, signed_distance, threshold: float = 0.05) -> np.ndarray:
-    """[N, H] contact labels: hand points [N, H, 3] within ``threshold`` of the object surface.
-
-    ``signed_distance(points [M, 3], frame) -> [M]`` gives the distance at frame ``frame``.
-    """
-    n, h, _ = hand_points.shape
-    return np.stack([signed_distance(hand_points[i], i) < threshold for i in range(n)]).reshape(n, h)

@@ -68,8 +68,6 @@ def build_scene(robot: RobotConfig, task: TaskConfig, sim: SimConfig) -> Scene:
     where = f"tasks/{task.name}.yaml"
     spec = load_robot_spec(robot)
     spec.modelname = f"{robot.name}_{task.name}"
-    if sim.integrator not in INTEGRATORS:
-        raise ConfigError(f"conf/sim: integrator '{sim.integrator}' is not one of {sorted(INTEGRATORS)}")
     spec.option.timestep = 1.0 / sim.physics_hz
     spec.option.integrator = INTEGRATORS[sim.integrator]
     spec.visual.global_.offwidth = 1280

@@ -13,7 +13,6 @@ geoms (``shelf/board_1``). Example::
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from dataclasses import dataclass
 
 from omegaconf import OmegaConf
@@ -239,6 +238,3 @@ def check_task(task: TaskConfig, where: str) -> Node:
             if name not in names["joint"]:
                 raise ConfigError(f"{where}: examples[{i}] ({ex.name}): unknown task joint '{name}'")
     return node
-
-
-Evaluator = Callable[[object], bool]

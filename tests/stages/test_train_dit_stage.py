@@ -37,7 +37,11 @@ def test_train_dit_smoke_end_to_end(tmp_path):
     for task in ("box_lift", "push_button"):
         metrics = json.loads(out.task_metrics(task).read_text())
         assert {"model", "nearest_neighbour", "mean_trajectory", "ground_truth"} <= set(metrics)
-        assert metrics["model"]["mpjpe_mm"] >= 0
+        # One standing episode per task, held out and trained on: the nearest-neighbour baseline
+        # retrieves it exactly, and the model (started from it, re-running 30 % of the DDIM
+        # trajectory) stays within centimetres of it (2.8 mm measured for box_lift).
+        assert metrics["held_out_is_train"] and metrics["nearest_neighbour"]["mpjpe_mm"] < 1.0
+        assert 0.0 < metrics["model"]["mpjpe_mm"] < 50.0
         episode = read_episode(out.sample(task, 0))
         assert episode.meta.kinematic and "/hoi/contacts" in episode.streams
     # A second run with more steps resumes from the checkpoint.

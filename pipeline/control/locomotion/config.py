@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 from omegaconf import MISSING
 
@@ -47,6 +48,12 @@ class TaskGains:
     weight: float = MISSING
 
 
+class ContactModel(StrEnum):
+    hybrid = "hybrid"
+    corners = "corners"
+    planar = "planar"
+
+
 @dataclass
 class ContactConfig:
     """The QP's model of a sole on the floor (wbc.py)."""
@@ -54,7 +61,7 @@ class ContactConfig:
     # hybrid: planar in double support, corners on the stance sole in single support; corners:
     # four unilateral point contacts at the rectangle's corners (yaw moment bounded) always;
     # planar: placo's Contact6D always (CoP and friction bounded, the yaw moment not)
-    model: str = MISSING
+    model: ContactModel = MISSING
     length: float = MISSING  # m, contact rectangle along the foot
     width: float = MISSING
     mu: float = MISSING

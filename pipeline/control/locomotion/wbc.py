@@ -12,12 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.control.locomotion.config import ContactConfig, SolverConfig
-from pipeline.errors import ConfigError
+from pipeline.control.locomotion.config import ContactConfig, ContactModel, SolverConfig
 
 SIDES = ("left", "right")
 DIAMOND = np.array([[np.sqrt(0.5), -np.sqrt(0.5), 0.0], [np.sqrt(0.5), np.sqrt(0.5), 0.0], [0.0, 0.0, 1.0]])
-CONTACT_MODELS = ("hybrid", "corners", "planar")
 CORNERS = {"front_left": (1, 1), "front_right": (1, -1), "back_left": (-1, 1), "back_right": (-1, -1)}
 
 
@@ -75,11 +73,7 @@ class WholeBodySolver:
             task.position().kp = cfg.feet.kp
             task.orientation().kp = cfg.feet.kp
             self.feet[side] = task
-        self.model = cfg.contact.model
-        if self.model not in CONTACT_MODELS:
-            raise ConfigError(
-                f"conf/control/locomotion: solver.contact.model '{self.model}' is not one of {CONTACT_MODELS}"
-            )
+        self.model = ContactModel(cfg.contact.model)
         # side -> placo's planar Contact6D (None: corners only), side -> its corner point contacts
         self.planar = {s: self._planar_contact(solver, self.feet[s], cfg.contact) for s in SIDES}
         self.corners = {s: self._corner_contacts(solver, s, cfg.contact) for s in SIDES}

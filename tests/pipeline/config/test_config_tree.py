@@ -201,7 +201,6 @@ NAN, INF = float("nan"), float("inf")
          "low > high"),
         ("source_demo.kind", "video", "conf/source_demo/default.yaml",
          "Invalid value 'video', expected one of [scripted, npz, lerobot]"),
-        ("source_demo.kind", "npz", "conf/source_demo/default.yaml", "needs a path"),
         ("train_dit.sampling.init", "nearest", "conf/train_dit/default.yaml", "expected one of [noise, retrieval]"),
         ("train_dit.sampling.init_timing", "mixed", "conf/train_dit/default.yaml",
          "expected one of [model, retrieval, matched]"),
@@ -227,6 +226,14 @@ def test_bad_values_name_file_key_and_value(key, value, where, reason):
         validate(cfg, "conf/", choices=choices)
     message = str(info.value)
     assert message.startswith(f"{where}: key '{key}': ") and reason in message, message
+
+
+def test_an_imported_source_demo_needs_its_path():
+    from pipeline.config.compose import compose
+
+    cfg, choices = compose(["profile=smoke", "source_demo.kind=npz"], return_choices=True)
+    with pytest.raises(ConfigError, match=r"^conf/source_demo/default.yaml: key 'source_demo.path': kind 'npz' needs"):
+        validate(cfg, "conf/", choices=choices)
 
 
 def test_bad_value_in_an_override_names_the_override():

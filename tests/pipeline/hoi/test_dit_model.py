@@ -32,7 +32,7 @@ def test_cosine_schedule_warms_up_then_decays_to_the_floor():
     assert lrs[-1] == pytest.approx(2e-4)  # min_lr_ratio at the last step
     assert lr_at(60, cfg) == pytest.approx(2e-3 * (0.1 + 0.9 * 0.5))  # half-way down the cosine
     assert all(lr_at(s, _cfg(110)) == 2e-3 for s in (1, 50, 110))
-    with pytest.raises(ValueError, match=r"train_dit\.train\.lr_schedule 'step'"):
+    with pytest.raises(ValueError, match=r"'step' is not a valid LrSchedule"):
         lr_at(1, _cfg(10, schedule="step"))
 
 

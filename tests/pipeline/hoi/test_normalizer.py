@@ -32,5 +32,5 @@ def test_state_round_trip_and_unknown_mode():
     for task in ("a", "b"):
         np.testing.assert_array_equal(clone.mean[task], norm.mean[task])
         np.testing.assert_array_equal(clone.std[task], norm.std[task])
-    with pytest.raises(ValueError, match=r"train_dit\.data\.normalize 'global'"):
+    with pytest.raises(ValueError, match=r"'global' is not a valid Normalization"):
         Normalizer.fit(_samples(), "global")

@@ -23,6 +23,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -34,6 +35,7 @@ stages:
       - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/runner.py
@@ -63,6 +65,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -74,6 +77,7 @@ stages:
       - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/render_dataset.py
@@ -97,6 +101,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -132,6 +137,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -144,6 +150,7 @@ stages:
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/annotate_skills.py
@@ -165,6 +172,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -177,6 +185,7 @@ stages:
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/generate_demos.py
@@ -214,6 +223,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -226,6 +236,7 @@ stages:
       - pipeline/policy/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/runner.py
@@ -262,6 +273,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -272,6 +284,7 @@ stages:
       - pipeline/policy
       - pipeline/robot
       - pipeline/sim
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/runner.py

@@ -9,14 +9,17 @@ from pathlib import Path
 
 from pipeline.paths import PROJECT_ROOT
 
-# Lowest first. A unit is a package under pipeline/ or a top-level module of it.
+# Lowest first. A unit is a package under pipeline/ or a top-level module of it, or a module
+# placed below its package (``config.record``).
 LAYERS: list[set[str]] = [
-    {"pipeline", "errors", "paths", "checks", "spatial"},  # plain helpers: numpy, MuJoCo, OmegaConf
+    # plain helpers (config.record: a config as plain containers, imports nothing of ours)
+    {"pipeline", "errors", "paths", "checks", "spatial", "native_logs", "config.record"},
     {"robot", "task", "artifacts", "metrics"},  # the robot, the task as data, file formats
     {"sim"},  # scenes and the simulated environment
     {"control"},  # controllers on the simulation
     {"skills", "sources"},  # source demonstrations and their skill annotation
     {"hoi", "generate"},  # the generators: key-action DiT, MimicGen-style generation
+    {"policy"},  # policies trained on the generated datasets (their text encoders are hoi's)
     {"config"},  # the root schema that gathers every package's config
 ]
 LAYER = {unit: i for i, units in enumerate(LAYERS) for unit in units}
@@ -30,6 +33,8 @@ def _module(path: Path) -> str:
 
 def _unit(module: str) -> str:
     parts = module.split(".")
+    if ".".join(parts[1:3]) in LAYER:
+        return ".".join(parts[1:3])
     return parts[1] if len(parts) > 1 else "pipeline"
 
 

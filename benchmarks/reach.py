@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
+from pipeline.control.facade.config import ControllerConfig  # noqa: E402
 from pipeline.control.facade.controller import WholeBodyController  # noqa: E402
 from pipeline.control.ik.sampling import random_feasible_pose  # noqa: E402
 from pipeline.control.ik.solver import PalmTarget  # noqa: E402
@@ -61,7 +62,7 @@ def main() -> int:
     env = SimEnv(scene)
     env.reset(None)
     home = env.data.qpos.copy()
-    controller = WholeBodyController(env, cfg)
+    controller = WholeBodyController(env, ControllerConfig.of(cfg))
     rng = np.random.default_rng(args.seed)
     data = mujoco.MjData(scene.model)
     rows, t0, sim_s = [], time.perf_counter(), 0.0

@@ -77,7 +77,7 @@ class RoutePlanner:
         self.checker.set_world(env.data)
         held = self.carried_objects()
         for obj in held:  # carried along: the straight-slide check would leave it behind
-            self.checker.allowed[:, self.checker._targets(obj)] = True
+            self.checker.allow_any_contact(obj)
         if held and target is not None and self.collides(target):  # a zone has nothing to touch
             m = env.model
             for side in ("left", "right"):

@@ -7,7 +7,6 @@ planning the walk and telling what the hands carry is ``route.py``'s."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -17,6 +16,7 @@ import numpy as np
 from pipeline.artifacts.episode import Stream
 from pipeline.artifacts.mcap_episode import EpisodeWriter
 from pipeline.config.record import recorded_config
+from pipeline.control.facade.config import ControllerConfig
 from pipeline.control.facade.controller import WholeBodyController
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.control.status import MotionStatus
@@ -78,8 +78,9 @@ class TrialRunner:
         }
         self.state_hz = state_hz
         self.checker = checker
-        self.controller = WholeBodyController(env, cfg, checker)
-        self.source = SourceReplay(env, source_grasp, source_qpos, state_hz, self.controller.cfg.walk_to.max_speed)
+        self.controller = WholeBodyController(env, ControllerConfig.of(cfg), checker)
+        speeds = self.controller.cfg.facade.walk_to.max_speed
+        self.source = SourceReplay(env, source_grasp, source_qpos, state_hz, speeds)
         self.route = RoutePlanner(env, checker, self.controller)
         self.plans = {name: self.source.after_walk(plan) for name, plan in plans.items()}
         self.evaluator = SuccessEvaluator(env.scene)
@@ -132,20 +133,14 @@ class TrialRunner:
         """The facade's walk to ``waypoint``, under the ``speed`` caps if given and, to a skill's
         ``stance``, within ``stance_tolerance`` (this walk only)."""
         c = self.controller
-        default = c.cfg.walk_to
-        changes: dict = {}
+        options: dict = {}
         if speed is not None:
-            changes["max_speed"] = list(speed)
+            options["max_speed"] = list(speed)
         if stance:
-            tol = self.gen.stance_tolerance
-            changes["position_tolerance"] = min(default.position_tolerance, tol.position)
-            changes["yaw_tolerance_deg"] = min(default.yaw_tolerance_deg, tol.yaw_deg)
-        if changes:
-            c.cfg.walk_to = dataclasses.replace(default, **changes)
-        try:
-            return c.walk_to(*waypoint, timeout_s=self.gen.walk_timeout_s)
-        finally:
-            c.cfg.walk_to = default
+            default, tol = c.cfg.facade.walk_to, self.gen.stance_tolerance
+            options["tolerance"] = min(default.position_tolerance, tol.position)
+            options["yaw_tolerance_deg"] = min(default.yaw_tolerance_deg, tol.yaw_deg)
+        return c.walk_to(*waypoint, timeout_s=self.gen.walk_timeout_s, **options)
 
     # ------------------------------------------------------------------ run
     def run(self, trial: int, path) -> TrialResult:

@@ -9,7 +9,6 @@ them.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -17,6 +16,7 @@ import mujoco
 import numpy as np
 
 from pipeline.artifacts.mcap_episode import EpisodeWriter
+from pipeline.control.facade.config import ControllerConfig
 from pipeline.control.facade.controller import WholeBodyController
 from pipeline.control.ik.solver import PalmTarget
 from pipeline.errors import ConfigError
@@ -78,7 +78,7 @@ def _execute(env: SimEnv, cfg, writer: EpisodeWriter) -> DemoResult:
     task = env.scene.task
     evaluator = SuccessEvaluator(env.scene)
     evaluator.reset(env.data)
-    controller = WholeBodyController(env, cfg)
+    controller = WholeBodyController(env, ControllerConfig.of(cfg))
     rec = RateRecorder(writer, env, lambda: controller.action.to_vector(), lambda e: evaluator.update(e.data))
     controller.on_tick.append(rec)
     rec(env)  # the initial state
@@ -111,13 +111,9 @@ def _run_step(c: WholeBodyController, env: SimEnv, step: DemoStep):
         w = step.walk_to
         pos, yaw = _object_frame(env, w.object)
         goal = pos + rotate_z(np.array([w.pos[0], w.pos[1], 0.0]), yaw)
-        default = c.cfg.walk_to
-        if w.max_speed is not None:  # this walk only
-            c.cfg.walk_to = dataclasses.replace(default, max_speed=[float(v) for v in w.max_speed])
-        try:
-            return c.walk_to(float(goal[0]), float(goal[1]), yaw + math.radians(w.yaw_deg), timeout_s=30.0)
-        finally:
-            c.cfg.walk_to = default
+        speed = None if w.max_speed is None else [float(v) for v in w.max_speed]  # this walk only
+        return c.walk_to(float(goal[0]), float(goal[1]), yaw + math.radians(w.yaw_deg), timeout_s=30.0,
+                         max_speed=speed)  # fmt: skip
     if step.reach is not None:
         pos, yaw = _object_frame(env, step.reach.object)
         frame = yaw_mat(yaw)

@@ -147,6 +147,11 @@ class CollisionChecker:
         """Never report contacts between ``robot_body`` and ``other`` (an entity, body or plane)."""
         self.allowed[np.ix_(self._rows(robot_body), self._targets(other))] = True
 
+    def allow_any_contact(self, other: str) -> None:
+        """Never report contacts of any robot sphere with ``other`` (an entity, body or plane):
+        what the robot carries along, which a check that slides the robot would leave behind."""
+        self.allowed[:, self._targets(other)] = True
+
     def shrink(self, bodies: str | Iterable[str], amount: float, against: str | None = None) -> None:
         """Shrink the spheres of robot ``bodies`` by ``amount`` m when tested against ``against``
         (an entity, body or plane; ``None``: the whole world): a link meant to touch an object

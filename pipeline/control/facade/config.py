@@ -1,10 +1,14 @@
-"""Schema of ``conf/control/facade``."""
+"""Schema of ``conf/control/facade``, and ``ControllerConfig``: everything the facade reads."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from omegaconf import MISSING
+
+from pipeline.control.ik.config import IKConfig
+from pipeline.control.locomotion.config import LocomotionConfig
+from pipeline.robot.config import RobotConfig
 
 
 @dataclass
@@ -52,3 +56,22 @@ class FacadeConfig:
     contact_bodies: list[str] = MISSING
     # While a hand grasps, these may touch task objects too (a carried box rests on them).
     carry_contact_bodies: list[str] = MISSING
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """What ``WholeBodyController`` reads: its own settings, those of the controllers under it,
+    the robot and the physics and control rates (``of`` takes them from the root config)."""
+
+    facade: FacadeConfig
+    locomotion: LocomotionConfig
+    ik: IKConfig
+    robot: RobotConfig
+    physics_hz: int
+    control_hz: int
+
+    @classmethod
+    def of(cls, root) -> ControllerConfig:
+        """From the root config (``control``, ``robot``, ``sim``)."""
+        c = root.control
+        return cls(c.facade, c.locomotion, c.ik, root.robot, root.sim.physics_hz, root.sim.control_hz)

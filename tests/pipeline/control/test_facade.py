@@ -9,8 +9,10 @@ import numpy as np
 import pytest
 
 from pipeline.control.collision import checker_for_scene
-from pipeline.control.facade.controller import DONE, FELL, UNREACHABLE, WholeBodyController
+from pipeline.control.facade.config import ControllerConfig
+from pipeline.control.facade.controller import WholeBodyController
 from pipeline.control.ik.solver import IKResult, PalmTarget
+from pipeline.control.status import DONE, FELL, UNREACHABLE
 from pipeline.sim.env import SimEnv
 
 
@@ -19,7 +21,7 @@ def controller(scenes):
     cfg, scene = scenes("box_lift")
     env = SimEnv(scene)
     env.reset(None)
-    return WholeBodyController(env, cfg)
+    return WholeBodyController(env, ControllerConfig.of(cfg))
 
 
 def _palm(c, side="right"):
@@ -36,8 +38,8 @@ def test_reach_in_physics(controller):
     target = _palm(controller) + [0.1, -0.05, 0.15]
     result = controller.reach([PalmTarget("right_palm", target)])
     assert result.status == DONE, result
-    assert result.details["palm_errors"]["right_palm"] < controller.cfg.reach.tolerance
-    assert np.linalg.norm(_palm(controller) - target) < controller.cfg.reach.tolerance
+    assert result.details["palm_errors"]["right_palm"] < controller.cfg.facade.reach.tolerance
+    assert np.linalg.norm(_palm(controller) - target) < controller.cfg.facade.reach.tolerance
 
 
 def test_unreachable_target_is_reported_without_moving(controller):
@@ -79,7 +81,7 @@ def checked(scenes):
     env = SimEnv(scene)
     env.reset(None)
     world_only = dataclasses.replace(cfg.control.collision, self_collision=False)
-    return WholeBodyController(env, cfg, checker_for_scene(scene, world_only, env.data))
+    return WholeBodyController(env, ControllerConfig.of(cfg), checker_for_scene(scene, world_only, env.data))
 
 
 def _posture(c, base_xy, joints):
@@ -96,13 +98,13 @@ def test_solutions_are_judged_by_the_facade_contact_rule(checked):
     c = checked
     down = {"right_shoulder_pitch_joint": -0.3, "right_elbow_joint": 1.0}
     # The hand through the table top: a hand may touch, as in physics.
-    assert not c._collides(_posture(c, (1.51, -0.38), down), carrying=False)
+    assert not c.judge.collides(_posture(c, (1.51, -0.38), down), carrying=False)
     # Hand and elbow in the box: the elbow may touch only what the hands carry.
     q = _posture(c, (1.5, 0.139), down)
-    assert c._collides(q, carrying=False)
-    assert not c._collides(q, carrying=True)
+    assert c.judge.collides(q, carrying=False)
+    assert not c.judge.collides(q, carrying=True)
     # The torso never, carrying or not.
-    assert c._collides(_posture(c, (1.55, 0.139), down), carrying=True)
+    assert c.judge.collides(_posture(c, (1.55, 0.139), down), carrying=True)
 
 
 def test_rank_prefers_collision_free_then_still_legs(controller):
@@ -112,7 +114,7 @@ def test_rank_prefers_collision_free_then_still_legs(controller):
     def sol(joint_set, error, success):
         return IKResult(success, q, joint_set, {"right_palm": error}, missed=not success)
 
-    rank = c._rank
+    rank = c.judge.rank
     short_arm, waist = sol("arm", 0.02, False), sol("arm_torso", 0.001, True)
     # An arm 2 cm short beats a waist that reaches through the shelf ...
     assert rank(short_arm, False, False) < rank(waist, True, False)
@@ -121,5 +123,5 @@ def test_rank_prefers_collision_free_then_still_legs(controller):
     assert rank(short_arm, False, True) < rank(squat, False, True)
     assert rank(squat, False, False) < rank(short_arm, False, False)
     # A miss beyond follow.max_ik_error is no posture to track, collision-free or not.
-    far = sol("arm", c.cfg.follow.max_ik_error + 0.01, False)
+    far = sol("arm", c.cfg.facade.follow.max_ik_error + 0.01, False)
     assert rank(waist, True, True) < rank(far, False, True)

@@ -52,14 +52,14 @@ def _source_states(env, n: int) -> np.ndarray:
 def test_stance_walk_is_tighter_and_only_for_that_walk():
     walk_to = WalkToConfig(1.0, 1.5, [0.3, 0.15, 0.5], 0.05, 0.05, 5.0, 0.5, 0.75)
     seen = []
-    controller = SimpleNamespace(cfg=SimpleNamespace(walk_to=walk_to))
-    controller.walk_to = lambda *goal, timeout_s: seen.append(controller.cfg.walk_to)
+    controller = SimpleNamespace(cfg=SimpleNamespace(facade=SimpleNamespace(walk_to=walk_to)))
+    controller.walk_to = lambda *goal, timeout_s, **options: seen.append(options)
     fake = SimpleNamespace(controller=controller, gen=SimpleNamespace(
         walk_timeout_s=30.0, stance_tolerance=SimpleNamespace(position=0.03, yaw_deg=3.0)))  # fmt: skip
     TrialRunner._walk(fake, (1.0, 0.0, 0.0), [0.2, 0.1, 0.3], stance=True)
     TrialRunner._walk(fake, (1.0, 0.0, 0.0), None)
-    assert (seen[0].position_tolerance, seen[0].yaw_tolerance_deg, seen[0].max_speed) == (0.03, 3.0, [0.2, 0.1, 0.3])
-    assert seen[1] == walk_to and controller.cfg.walk_to == walk_to, "a detour waypoint keeps the facade's"
+    assert seen[0] == {"max_speed": [0.2, 0.1, 0.3], "tolerance": 0.03, "yaw_tolerance_deg": 3.0}
+    assert seen[1] == {}, "a detour waypoint keeps the facade's"
 
 
 def test_stance_is_where_the_source_stopped_walking(env):

@@ -42,13 +42,16 @@ from pipeline.artifacts.mcap_episode import read_episode  # noqa: E402
 from pipeline.artifacts.paths import ArtifactPaths  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
+from pipeline.control.facade.config import ControllerConfig  # noqa: E402
 from pipeline.control.facade.controller import WholeBodyController  # noqa: E402
 from pipeline.generate.run import prepare_trials_dir, run_one, trial_mcap  # noqa: E402
+from pipeline.generate.runner import build_runner  # noqa: E402
 from pipeline.paths import TASKS_DIR  # noqa: E402
 from pipeline.sim.env import SimEnv  # noqa: E402
 from pipeline.sim.recorder import ACTION, QPOS, QVEL  # noqa: E402
 from pipeline.sim.scene import build_scene  # noqa: E402
-from stages import annotate_skills, generate_demos, source_demo  # noqa: E402
+from pipeline.skills.annotate import annotate_source  # noqa: E402
+from pipeline.sources.demo import record_source_demo  # noqa: E402
 
 
 def load(task: str, profile: str, trials: int):
@@ -69,7 +72,7 @@ class BareController:
     def __init__(self, cfg):
         self.cfg = cfg
         self.env = SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
-        self.controller = WholeBodyController(self.env, cfg)
+        self.controller = WholeBodyController(self.env, ControllerConfig.of(cfg))
         self.totals = {"episodes": 0, "sim_s": 0.0, "wall_s": 0.0, "cpu_s": 0.0, "raw_sim_s": 0.0,
                        "raw_wall_s": 0.0}  # fmt: skip
         self.status: list[str] = []
@@ -125,12 +128,12 @@ def bench_task(task: str, profile: str, trials: int, root: Path) -> dict:
     cfg = load(task, profile, trials)
     paths = ArtifactPaths(root, task)
     w0 = time.perf_counter()
-    source_demo.run(cfg, paths)
-    annotate_skills.run(cfg, paths)
+    record_source_demo(cfg, paths)
+    annotate_source(cfg, paths)
     prep_s = time.perf_counter() - w0
     out = root / task / "bench_trials"
     prepare_trials_dir(out, "benchmark")
-    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+    runner = build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
     bare = BareController(cfg)
     # Trials in index order as the stage runs them (one worker), each accepted one replayed by
     # the bare controller right after it: both phases run under the same load, so the ratio is

@@ -29,8 +29,9 @@ from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.paths import TASKS_DIR  # noqa: E402
 from pipeline.sim.scene import build_scene  # noqa: E402
+from pipeline.skills.annotate import annotate_source  # noqa: E402
 from pipeline.skills.truth import annotation_errors, true_events  # noqa: E402
-from stages import annotate_skills, source_demo  # noqa: E402
+from pipeline.sources.demo import record_source_demo  # noqa: E402
 
 TOLERANCE = {"approach_start": 5, "contact_onset": 3, "release": 3}  # frames
 
@@ -42,9 +43,9 @@ def demo_report(task: str, root: Path, profile: str = "default") -> dict:
     cfg = validate(cfg, "conf/", choices=choices, overrides=overrides)
     paths = ArtifactPaths(root, task)
     w0 = time.perf_counter()
-    source_demo.run(cfg, paths)
+    record_source_demo(cfg, paths)
     wall = time.perf_counter() - w0
-    annotate_skills.run(cfg, paths)
+    annotate_source(cfg, paths)
     episode = read_episode(paths.source.episode)
     doc = json.loads(paths.annotate_skills.skills.read_text())
     frames = len(episode.streams["/state/qpos"].t)

@@ -17,7 +17,6 @@ from pathlib import Path
 
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.compose import compose, load_params
-from pipeline.config.record import recorded_config
 from pipeline.config.schema import RootConfig
 from pipeline.config.validate import validate
 from pipeline.errors import HoiforgeError
@@ -40,12 +39,6 @@ HYDRA_FLAGS = (
     "--package",
     "-p",
 )
-
-
-def stage_params(cfg: RootConfig, keys: tuple[str, ...]) -> dict:
-    """The part of the config a stage reads (its dvc.yaml ``params``), for artifact metadata:
-    without ``artifacts_root`` (``pipeline.config.record``)."""
-    return recorded_config(cfg, keys)
 
 
 def fail(message: str) -> None:

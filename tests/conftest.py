@@ -71,3 +71,26 @@ def run_in(project: Path, *args: str, check: bool = False) -> subprocess.Complet
 @pytest.fixture
 def project(tmp_path) -> Path:
     return copy_project(tmp_path / "project")
+
+
+@pytest.fixture(scope="session")
+def annotated_root(tmp_path_factory):
+    """``annotated_root(task)``: a scratch artifacts root with the task's source demo and its
+    skill annotation (smoke profile), built on first use and shared by the tests after."""
+    from pipeline.artifacts.paths import ArtifactPaths
+    from pipeline.skills.annotate import annotate_source
+    from pipeline.sources.demo import record_source_demo
+
+    roots = {}
+
+    def get(task: str):
+        if task not in roots:
+            root = tmp_path_factory.mktemp(f"artifacts_{task}")
+            cfg = load_config(f"task={task}", "profile=smoke")
+            paths = ArtifactPaths(root, task)
+            record_source_demo(cfg, paths)
+            annotate_source(cfg, paths)
+            roots[task] = root
+        return roots[task]
+
+    return get

@@ -17,17 +17,31 @@ import multiprocessing as mp
 import time
 from pathlib import Path
 
+from omegaconf import OmegaConf
 from tqdm import tqdm
 
 from pipeline.artifacts.atomic import remove_path, write_json_atomic
+from pipeline.generate.config import shaping_settings
 from pipeline.generate.seeds import shard_trials
 from pipeline.generate.trial import TrialResult, TrialRunner
+from pipeline.sim.scene import build_scene
 
 _WORKER: dict = {}
 
 
 def config_digest(parts: dict) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def trial_digest(cfg, skills: Path) -> str:
+    """The digest of everything that shapes a trial: the shaping settings, the task, robot, sim
+    and control config, the skill annotation (``skills``, its file) and the compiled model."""
+    full = OmegaConf.to_container(OmegaConf.structured(cfg))
+    model_hash = build_scene(cfg.robot, cfg.task, cfg.sim).model_hash
+    skills_hash = hashlib.sha256(Path(skills).read_bytes()).hexdigest()
+    return config_digest({"generate": shaping_settings(cfg.generate_demos),
+                          **{k: full[k] for k in ("task", "robot", "sim", "control")},
+                          "skills": skills_hash, "model": model_hash})  # fmt: skip
 
 
 def prepare_trials_dir(trials: Path, digest: str) -> None:

@@ -6,7 +6,11 @@ from dataclasses import asdict
 
 import numpy as np
 
-from pipeline.artifacts.episode import Episode
+from pipeline.artifacts.episode import Episode, Event
+from pipeline.artifacts.errors import require_file
+from pipeline.artifacts.mcap_episode import read_episode, write_episode
+from pipeline.artifacts.skills_file import write_skills
+from pipeline.sim.scene import build_scene
 from pipeline.skills.object_frames import poses_in_object, stance_in_object
 from pipeline.skills.segment import SegmentParams, apply_overrides, segment_skills
 from pipeline.skills.timeline import Timeline, build_timeline
@@ -77,3 +81,37 @@ def annotate(episode: Episode, scene, params: SegmentParams, overrides: dict, so
         "object_motion": motion,
         "object_fixture_contact": fixture_contact,
     }  # fmt: skip
+
+
+BOUNDARIES = ("approach_start", "contact_onset", "release")
+
+
+def annotate_source(cfg, paths) -> dict:
+    """The ``annotate_skills`` stage's work: annotate ``paths.source.episode`` under
+    ``cfg.annotate_skills`` and write the skills document and the episode with a ``/skills``
+    channel (one event per skill boundary) to ``paths.annotate_skills``; returns the document."""
+    ac = cfg.annotate_skills
+    src = require_file(paths.source.episode, "source demo (run source_demo)")
+    episode = read_episode(src)
+    scene = build_scene(cfg.robot, cfg.task, cfg.sim)
+    params = SegmentParams(
+        contact_dist=ac.contact_dist_kinematic if episode.meta.kinematic else ac.contact_dist,
+        rest_speed=ac.rest_speed, min_rest=ac.min_rest, min_gap=ac.min_gap, walk_speed=ac.walk_speed,
+        object_speed=ac.object_speed,
+    )  # fmt: skip
+    doc = annotate(episode, scene, params, dict(ac.overrides), str(src), ac.object_speed)
+    doc["episode"] = src.relative_to(paths.root).as_posix()  # not where this checkout is: it is hashed
+    t = episode.streams["/state/qpos"].t
+    for skill in doc["skills"]:
+        for key in BOUNDARIES:
+            frame = skill[key]
+            episode.events.append(Event("/skills", float(t[frame]), {
+                "skill": skill["name"], "event": key, "frame": frame,
+                "end_effectors": skill["end_effectors"], "object": skill["object"],
+                "automatic": skill["automatic"][key],
+            }))  # fmt: skip
+    episode.events.sort(key=lambda e: e.t)
+    out = paths.annotate_skills
+    write_episode(out.episode, episode)
+    write_skills(out.skills, doc)
+    return doc

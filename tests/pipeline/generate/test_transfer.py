@@ -9,8 +9,8 @@ import pytest
 from pipeline.artifacts.episode import Stream
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.generate.adapt import SkillPlan
+from pipeline.generate.runner import build_runner
 from pipeline.generate.source import SOURCE_SPEED_FLOOR, SourceReplay
-from stages import generate_demos
 from tests.conftest import load_config
 
 DEFAULT_CAPS = [0.3, 0.15, 0.5]
@@ -54,7 +54,7 @@ TASK = "push_shelf_forward"
 def push_runner(annotated_root, tmp_path_factory):
     cfg = load_config(f"task={TASK}", "profile=smoke")
     paths = ArtifactPaths(annotated_root(TASK), TASK)
-    runner = generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+    runner = build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
     return runner, tmp_path_factory.mktemp("trials")
 
 

@@ -14,9 +14,9 @@ from pipeline.artifacts.atomic import remove_path
 from pipeline.artifacts.errors import require_file
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.schema import RootConfig
+from pipeline.dataset.writer import EpisodeOutput, make_env, write_dataset
 from pipeline.errors import HoiforgeError
 from pipeline.generate.config import shaping_settings
-from pipeline.generate.dataset import write_dataset
 from pipeline.generate.run import (
     prepare_trials_dir,
     run_trials,
@@ -24,7 +24,7 @@ from pipeline.generate.run import (
     trial_digest,
     trial_mcap,
 )
-from pipeline.generate.runner import build_runner, make_env
+from pipeline.generate.runner import build_runner
 from pipeline.generate.stats import failure_counts, write_stats
 from stages.runner import run_stage
 
@@ -53,14 +53,14 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     render = write_dataset(
         functools.partial(make_env, cfg),
         [trial_mcap(out.trials, i) for i in chosen],
-        out.episodes,
-        out.episode,
         out.dataset,
         paths.dataset_repo_id("generate_demos"),
         gen.render,
         cfg.sim.dataset_hz,
         cfg.task.prompts,
         workers=gen.num_workers,
+        episodes=EpisodeOutput(out.episodes, out.episode),
+        desc="render demos",
     )
     write_stats(cfg, out, trials, chosen, shaping_settings(gen), render)
     print(

@@ -1,5 +1,9 @@
 # HumanoidMimicGen data generation in physics (pipeline/generate). The default profile makes
-# 100 accepted box_lift demos on a laptop CPU.
+# 100 accepted box_lift demos on a laptop CPU. The accepted demos' render settings (render:)
+# are conf/render's.
+defaults:
+  - _self_  # first: render stays the last key of the group in params.yaml
+  - /render@render: default
 num_demos: 100
 max_trials: 300
 num_workers: 1
@@ -25,8 +29,3 @@ walk_timeout_s: 30.0
 # 5 deg): see docs/generate.md.
 stance_tolerance: {position: 0.03, yaw_deg: 3.0}
 keep_rejected: false
-render:
-  cameras: [ego]
-  image_height: 128
-  image_width: 128
-  use_videos: true

@@ -1,5 +1,5 @@
-# Replay recorded episodes (no physics) and write a LeRobot v3 dataset at sim.dataset_hz.
-cameras: [ego]
-image_height: 128
-image_width: 128
-use_videos: true
+# Replay recorded episodes (no physics) and write a LeRobot v3 dataset at sim.dataset_hz; the
+# render settings are conf/render's.
+defaults:
+  - /render@_here_: default
+  - _self_

@@ -12,11 +12,11 @@ from omegaconf import MISSING
 
 from pipeline.config.stages import (
     AnnotateSkillsConfig,
-    RenderDatasetConfig,
     SceneCheckConfig,
     TrainDitConfig,
 )
 from pipeline.control.config import ControlConfig
+from pipeline.dataset.config import RenderConfig
 from pipeline.generate.config import GenerateConfig
 from pipeline.policy.config import TrainPolicyConfig
 from pipeline.robot.config import RobotConfig
@@ -39,7 +39,7 @@ class RootConfig:
     sim: SimConfig = field(default_factory=SimConfig)
     control: ControlConfig = field(default_factory=ControlConfig)
     scene_check: SceneCheckConfig = field(default_factory=SceneCheckConfig)
-    render_dataset: RenderDatasetConfig = field(default_factory=RenderDatasetConfig)
+    render_dataset: RenderConfig = field(default_factory=RenderConfig)  # replay into a LeRobot dataset
     source_demo: SourceDemoConfig = field(default_factory=SourceDemoConfig)
     annotate_skills: AnnotateSkillsConfig = field(default_factory=AnnotateSkillsConfig)
     generate_demos: GenerateConfig = field(default_factory=GenerateConfig)

@@ -34,16 +34,6 @@ class SceneCheckConfig:
 
 
 @dataclass
-class RenderDatasetConfig:
-    """``render_dataset``: replay recorded episodes and write a LeRobot dataset."""
-
-    cameras: list[str] = MISSING
-    image_height: int = MISSING
-    image_width: int = MISSING
-    use_videos: bool = MISSING
-
-
-@dataclass
 class TrainDitConfig:
     """``train_dit``: the SimGenHOI key-action DiT, trained across the configured tasks."""
 

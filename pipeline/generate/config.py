@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from omegaconf import MISSING
 
 from pipeline.checks import at_least, positive
+from pipeline.dataset.config import RenderConfig
 
 
 @dataclass
@@ -56,14 +57,6 @@ class LevelRelease:
 
 
 @dataclass
-class RenderSettings:
-    cameras: list[str] = MISSING
-    image_height: int = MISSING
-    image_width: int = MISSING
-    use_videos: bool = MISSING
-
-
-@dataclass
 class GenerateConfig:
     """``generate_demos``: HumanoidMimicGen data generation in physics."""
 
@@ -83,7 +76,7 @@ class GenerateConfig:
     walk_timeout_s: float = positive()
     stance_tolerance: StanceTolerance = field(default_factory=StanceTolerance)
     keep_rejected: bool = MISSING  # keep rejected trials' MCAP episodes (for debugging)
-    render: RenderSettings = field(default_factory=RenderSettings)
+    render: RenderConfig = field(default_factory=RenderConfig)  # the accepted demos' (conf/render)
 
     def check(self) -> dict[str, str]:
         if self.shard >= self.num_shards:

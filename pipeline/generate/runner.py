@@ -15,11 +15,6 @@ from pipeline.sim.scene import build_scene
 from pipeline.task.dag import build_dag
 
 
-def make_env(cfg) -> SimEnv:
-    """The task's environment (not reset)."""
-    return SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
-
-
 def build_runner(cfg, skills_path: str, source_path: str) -> TrialRunner:
     """The runner of ``cfg``'s task from its ``skills.json`` and annotated source episode
     (paths as strings: a worker process builds its own from them)."""

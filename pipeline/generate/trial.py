@@ -159,7 +159,7 @@ class TrialRunner:
         # has them, for Foxglove, like its /tf.
         with EpisodeWriter(path, meta, mjcf=env.scene.xml, joint_states=False) as writer:
             # No /tf while the trial runs: an accepted trial gets it when rendered (with its camera
-            # frames, pipeline/generate/dataset.py), a kept rejected one at its end. The streams are
+            # frames, pipeline/dataset/writer.py), a kept rejected one at its end. The streams are
             # encoded once the verdict is in, and not at all for a rejected trial that is not kept
             # (the runner deletes its file).
             rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: self.evaluator.update(e.data),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 from pathlib import Path
 
@@ -15,7 +16,9 @@ from pipeline.errors import ConfigError, HoiforgeError
 from pipeline.paths import CONF_DIR, PROJECT_ROOT
 from tests.conftest import load_config
 
-GROUPS = sorted(p.name for p in CONF_DIR.iterdir() if p.is_dir())
+# The groups of the root defaults list (conf/render is composed inside stage groups instead).
+_ROOT_DEFAULTS = yaml.safe_load((CONF_DIR / "config.yaml").read_text())["defaults"]
+GROUPS = sorted(k for d in _ROOT_DEFAULTS if isinstance(d, dict) for k in d if not k.startswith("override "))
 OPTIONS = [(g, p.stem) for g in GROUPS for p in sorted((CONF_DIR / g).glob("*.yaml"))]
 
 
@@ -31,6 +34,16 @@ def test_every_option_composes_and_validates(group, option):
         assert cfg.task.name == option
     if group == "profile":
         assert cfg.profile_name == option
+
+
+def test_both_datasets_render_from_the_one_render_group():
+    render = yaml.safe_load((CONF_DIR / "render" / "default.yaml").read_text())
+    cfg = load_config()
+    assert dataclasses.asdict(cfg.render_dataset) == dataclasses.asdict(cfg.generate_demos.render) == render
+    # The render_dataset keys stay where they were (README commands, sweeps) and override one stage only.
+    cfg = load_config("render_dataset.image_height=32", "generate_demos.render.cameras=[ego,ego]")
+    assert cfg.render_dataset.image_height == 32 and cfg.generate_demos.render.image_height == render["image_height"]
+    assert cfg.generate_demos.render.cameras == ["ego", "ego"] and cfg.render_dataset.cameras == render["cameras"]
 
 
 def test_default_task_is_box_lift():

@@ -26,6 +26,8 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/__init__.py
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
       - pipeline/hoi
@@ -68,6 +70,7 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset
       - pipeline/errors.py
       - pipeline/generate/config.py
       - pipeline/hoi
@@ -104,6 +107,8 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/__init__.py
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
       - pipeline/hoi
@@ -140,6 +145,8 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/__init__.py
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
       - pipeline/hoi
@@ -175,6 +182,7 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset
       - pipeline/errors.py
       - pipeline/generate
       - pipeline/hoi
@@ -226,6 +234,8 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/__init__.py
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
       - pipeline/hoi

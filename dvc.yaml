@@ -26,7 +26,6 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
-      - pipeline/dataset/__init__.py
       - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
@@ -107,7 +106,6 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
-      - pipeline/dataset/__init__.py
       - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
@@ -145,7 +143,6 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
-      - pipeline/dataset/__init__.py
       - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
@@ -234,7 +231,6 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
-      - pipeline/dataset/__init__.py
       - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
@@ -286,6 +282,7 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/generate/config.py
       - pipeline/hoi

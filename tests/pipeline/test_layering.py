@@ -16,6 +16,7 @@ LAYERS: list[set[str]] = [
     {"pipeline", "errors", "paths", "checks", "spatial", "native_logs", "config.record"},
     {"robot", "task", "artifacts", "metrics"},  # the robot, the task as data, file formats
     {"sim"},  # scenes and the simulated environment
+    {"dataset"},  # recorded episodes rendered into datasets (the render config, the writer)
     {"control"},  # controllers on the simulation
     {"skills", "sources"},  # source demonstrations and their skill annotation
     {"hoi", "generate"},  # the generators: key-action DiT, MimicGen-style generation

@@ -70,12 +70,19 @@ run() {
       else
         $PY benchmarks/dit.py --tasks "${DIT_TASKS[@]}" --artifacts-root "$DIT_ARTIFACTS"
       fi ;;
-    *) echo "unknown benchmark '$name'" >&2; exit 2 ;;
+    *)  # a benchmark without an entry here: its own defaults
+      if [[ ! -f benchmarks/$name.py ]]; then echo "unknown benchmark '$name'" >&2; exit 2; fi
+      echo "(no entry for $name in run_all.sh: running it with its defaults)"
+      $PY benchmarks/$name.py $(out "$name") ;;
   esac
   echo "== $name: $((SECONDS - t0)) s"
 }
 
 ALL=(sim_step collision locomotion reach source_demos generate dit)
+for f in benchmarks/results/*.json; do  # results of benchmarks added since, with their defaults
+  stem=$(basename "$f" .json)
+  [[ " ${ALL[*]} " == *" $stem "* ]] || ALL+=("$stem")
+done
 if [[ $# -eq 0 ]]; then set -- "${ALL[@]}"; fi
 for name in "$@"; do
   run "$name"

@@ -70,16 +70,20 @@ run() {
       else
         $PY benchmarks/dit.py --tasks "${DIT_TASKS[@]}" --artifacts-root "$DIT_ARTIFACTS"
       fi ;;
-    *)  # a benchmark without an entry here: its own defaults
+    *)  # no entry here: the command its committed result records, else the script's defaults
       if [[ ! -f benchmarks/$name.py ]]; then echo "unknown benchmark '$name'" >&2; exit 2; fi
-      echo "(no entry for $name in run_all.sh: running it with its defaults)"
-      $PY benchmarks/$name.py $(out "$name") ;;
+      local recorded
+      recorded=$($PY -c "import json, sys; print(json.load(open(sys.argv[1]))['provenance']['command'])" \
+        "benchmarks/results/$name.json" 2>/dev/null || true)
+      recorded=${recorded:-python benchmarks/$name.py}
+      echo "(no entry for $name in run_all.sh: running \`$recorded\`)"
+      eval "$PY ${recorded#python }" $(out "$name") ;;
   esac
   echo "== $name: $((SECONDS - t0)) s"
 }
 
 ALL=(sim_step collision locomotion reach source_demos generate dit)
-for f in benchmarks/results/*.json; do  # results of benchmarks added since, with their defaults
+for f in benchmarks/results/*.json; do  # results of benchmarks added since (see the fallback above)
   stem=$(basename "$f" .json)
   [[ " ${ALL[*]} " == *" $stem "* ]] || ALL+=("$stem")
 done

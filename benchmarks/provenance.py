@@ -13,6 +13,7 @@ from __future__ import annotations
 import ast
 import hashlib
 import re
+import shlex
 import subprocess
 import sys
 from functools import cache
@@ -128,7 +129,7 @@ def provenance(script: str | Path, argv: list[str] | None = None) -> dict:
     rel = script.relative_to(ROOT).as_posix()
     return {
         "benchmark": rel,
-        "command": " ".join(["python", rel, *argv]),
+        "command": shlex.join(["python", rel, *argv]),  # quoted: a shell can run it again
         "commit": _git("rev-parse", "HEAD"),
         "uncommitted": sorted(line[3:] for line in dirty.splitlines()) if dirty else [],
         "code_files": len(files),

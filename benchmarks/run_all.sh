@@ -77,7 +77,10 @@ run() {
         "benchmarks/results/$name.json" 2>/dev/null || true)
       recorded=${recorded:-python benchmarks/$name.py}
       echo "(no entry for $name in run_all.sh: running \`$recorded\`)"
-      eval "$PY ${recorded#python }" $(out "$name") ;;
+      # into the committed result (a recorded --out may point elsewhere; the last one wins)
+      local dest="--out benchmarks/results/$name.json"
+      [[ -n "${QUICK:-}" ]] && dest=$(out "$name")
+      eval "$PY ${recorded#python } $dest" ;;
   esac
   echo "== $name: $((SECONDS - t0)) s"
 }

@@ -867,6 +867,22 @@ train_policy:
       noise_scheduler_type: DDIM
       num_train_timesteps: 100
       num_inference_steps: 10
+evaluate:
+  policy: replay
+  checkpoint: null
+  episodes: 20
+  first_episode: 0
+  horizon_s: null
+  num_workers: 1
+  device: cpu
+  allow_other_task: false
+  video:
+    count: 2
+    cameras:
+    - third_person
+    - ego
+    width: 320
+    height: 240
 profile_name: default
 seed: 0
 artifacts_root: artifacts

@@ -12,6 +12,7 @@ defaults:
   - generate_demos: default
   - train_dit: default
   - train_policy: default
+  - evaluate: default
   - profile: default  # last, so a profile overrides any stage's settings
   - _self_
   - override hydra/job_logging: stdout

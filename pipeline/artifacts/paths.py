@@ -180,6 +180,65 @@ class GeneratePaths:
 
 
 @dataclass(frozen=True)
+class TrainPolicyPaths:
+    """``artifacts/<task>/train_policy/<policy>/``: one trained policy in LeRobot's format."""
+
+    root: Path
+
+    def pretrained_model(self, policy: str) -> Path:
+        return self.root / policy / "pretrained_model"
+
+
+@dataclass(frozen=True)
+class EvaluatePaths:
+    """``artifacts/<task>/evaluate/<policy>/``: one policy's closed-loop evaluation."""
+
+    root: Path
+
+    @property
+    def eval_info(self) -> Path:
+        """LeRobot's ``lerobot-eval`` summary (with the per-episode rows)."""
+        return self.root / "eval_info.json"
+
+    @property
+    def metrics(self) -> Path:
+        return self.root / "metrics.json"
+
+    @property
+    def episodes(self) -> Path:
+        return self.root / "episodes"
+
+    def episode(self, index: int) -> Path:
+        return self.episodes / f"episode_{index:06d}.mcap"
+
+    @property
+    def videos(self) -> Path:
+        return self.root / "videos"
+
+    def video(self, index: int, camera: str) -> Path:
+        return self.videos / f"episode_{index:06d}_{camera}.mp4"
+
+
+@dataclass(frozen=True)
+class ReportPaths:
+    """``artifacts/report/``: the Markdown and HTML report over every task's metrics."""
+
+    root: Path
+
+    @property
+    def markdown(self) -> Path:
+        return self.root / "report.md"
+
+    @property
+    def html(self) -> Path:
+        return self.root / "report.html"
+
+    @property
+    def figures(self) -> Path:
+        return self.root / "figures"
+
+
+@dataclass(frozen=True)
 class ArtifactPaths:
     """Paths of one task's artifacts under ``root`` (``artifacts/`` or a sweep folder)."""
 
@@ -221,6 +280,17 @@ class ArtifactPaths:
     @property
     def generate_demos(self) -> GeneratePaths:
         return GeneratePaths(self.task_root / "generate_demos")
+
+    @property
+    def train_policy(self) -> TrainPolicyPaths:
+        return TrainPolicyPaths(self.task_root / "train_policy")
+
+    def evaluate(self, policy: str) -> EvaluatePaths:
+        return EvaluatePaths(self.task_root / "evaluate" / policy)
+
+    @property
+    def report(self) -> ReportPaths:
+        return ReportPaths(self.root / "report")
 
     def dataset_repo_id(self, stage: str) -> str:
         """LeRobot repo id of a dataset the project writes (local only, never pushed)."""

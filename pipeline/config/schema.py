@@ -17,6 +17,7 @@ from pipeline.config.stages import (
 )
 from pipeline.control.config import ControlConfig
 from pipeline.dataset.config import RenderConfig
+from pipeline.evaluate.config import EvaluateConfig
 from pipeline.generate.config import GenerateConfig
 from pipeline.policy.config import TrainPolicyConfig
 from pipeline.robot.config import RobotConfig
@@ -45,3 +46,4 @@ class RootConfig:
     generate_demos: GenerateConfig = field(default_factory=GenerateConfig)
     train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)
     train_policy: TrainPolicyConfig = field(default_factory=TrainPolicyConfig)
+    evaluate: EvaluateConfig = field(default_factory=EvaluateConfig)

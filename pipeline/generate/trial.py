@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
 
 from pipeline.artifacts.episode import Stream
@@ -24,13 +23,13 @@ from pipeline.generate.adapt import SkillPlan, object_pose, world_stance, world_
 from pipeline.generate.config import GenerateConfig, shaping_settings
 from pipeline.generate.level import STALLED, Leveller, release_step, support_points
 from pipeline.generate.route import RoutePlanner
-from pipeline.generate.seeds import trial_seed
+from pipeline.generate.seeds import initial_state, trial_seed
 from pipeline.generate.source import SourceReplay
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.spatial import site_side, yaw_quat
+from pipeline.spatial import site_side
 from pipeline.task.dag import SkillDAG
-from pipeline.task.success import SuccessEvaluator
+from pipeline.task.success import SuccessEvaluator, dropped_object
 
 MAX_TRANSFER_SHIFT = 0.10  # m: an object-centric transfer stance stays this close to the source's
 
@@ -92,18 +91,6 @@ class TrialRunner:
         self._levelled: Leveller | None = None  # the last group's levelling, kept by its tail
 
     # ----------------------------------------------------------------- setup
-    def _initial_state(self, seed: int, rng: np.random.Generator) -> None:
-        env, n, r = self.env, self.gen.init_noise, self.env.scene.robot
-        env.reset(seed)
-        q = env.data.qpos
-        a = r.base_qpos_adr
-        q[r.qpos_adr] += rng.uniform(-n.joint, n.joint, size=len(r.qpos_adr))
-        q[a : a + 2] += rng.uniform(-n.base_xy, n.base_xy, size=2)
-        yaw = math.atan2(2 * (q[a + 3] * q[a + 6]), 1 - 2 * q[a + 6] ** 2)
-        q[a + 3 : a + 7] = yaw_quat(yaw + math.radians(rng.uniform(-n.base_yaw_deg, n.base_yaw_deg)))
-        mujoco.mj_forward(env.model, env.data)
-        self.controller.reset()
-
     def _transfer_goal(self, plan: SkillPlan, pos: np.ndarray, rot: np.ndarray, stance) -> tuple:
         """The stance of a transfer walk, object-centric: the held palms (and so the object in
         them) arrive where the source's were at the transfer's start, in the target's frame.
@@ -147,8 +134,8 @@ class TrialRunner:
         """Run trial ``trial`` and record it to the MCAP episode ``path``."""
         task = self.env.scene.task.name
         seed = trial_seed(task, trial)
-        rng = np.random.default_rng(seed)
-        self._initial_state(seed, rng)
+        rng = initial_state(self.env, self.gen.init_noise, seed)
+        self.controller.reset()
         self._frozen.clear()
         env, c = self.env, self.controller
         self.evaluator.reset(env.data)
@@ -207,23 +194,8 @@ class TrialRunner:
 
     def _why_false(self) -> str:
         """A trial that ran to the end without success: an object that started off the floor
-        lies on it (dropped: below 8 cm, or touching the floor, as a drill on its side does
-        at 11 cm), or just not there (predicate false)."""
-        m, d = self.env.model, self.env.data
-        floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
-        for obj in self.env.scene.task.objects:
-            entity = self.env.scene.entities[obj.name]
-            body = entity.body_id
-            if self.env.initial_xpos[body][2] <= 0.2:
-                continue
-            bodies = set(int(b) for b in entity.subtree_body_ids)
-            on_floor = any(
-                floor in (c.geom1, c.geom2) and bodies & {int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])}
-                for c in d.contact[: d.ncon]
-            )
-            if d.xpos[body][2] < 0.08 or on_floor:
-                return "dropped"
-        return "predicate_false"
+        lies on it (dropped, ``success.dropped_object``), or just not there (predicate false)."""
+        return "dropped" if dropped_object(self.env) else "predicate_false"
 
     def _run_group(self, names: list[str], rng, result: TrialResult) -> bool:
         env, gen = self.env, self.gen

@@ -185,3 +185,23 @@ class SuccessEvaluator:
 
     def result(self) -> SuccessResult:
         return SuccessResult(ever=self._ever_t is not None, final=self._now, first_success_t=self._ever_t)
+
+
+def dropped_object(env) -> str | None:
+    """The first task object that started off the floor and now lies on it (below 8 cm, or
+    touching the floor, as a drill on its side does at 11 cm), or None."""
+    m, d = env.model, env.data
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    for obj in env.scene.task.objects:
+        entity = env.scene.entities[obj.name]
+        body = entity.body_id
+        if env.initial_xpos[body][2] <= 0.2:
+            continue
+        bodies = set(int(b) for b in entity.subtree_body_ids)
+        on_floor = any(
+            floor in (c.geom1, c.geom2) and bodies & {int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])}
+            for c in d.contact[: d.ncon]
+        )
+        if d.xpos[body][2] < 0.08 or on_floor:
+            return obj.name
+    return None

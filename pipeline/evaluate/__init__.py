@@ -1,0 +1,1 @@
+"""Closed-loop policy evaluation in MuJoCo physics (the ``evaluate`` stage; docs/evaluate.md)."""

@@ -1,0 +1,209 @@
+"""Policies the evaluation harness can roll out: a small Protocol and a registry (modelled on
+``pipeline/hoi/text.py``), imports of heavy libraries deferred to the policy that needs them.
+
+- ``replay``: plays back generate_demos' recorded hybrid actions of trial ``i`` in episode
+  ``i`` (the harness check: its success rate must equal the generation success of those trials).
+- ``act``, ``diffusion``, ``flow``, ``groot``: a LeRobot ``pretrained_model/`` folder
+  (``evaluate.checkpoint``, by default what train_policy wrote), loaded with its processors by
+  ``pipeline.policy.runtime.load_policy`` and queried through ``select_action`` on a LeRobot
+  batch (docs/policy.md).
+
+Another policy plugs in through :func:`register_policy`.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from pipeline.artifacts.errors import ArtifactError, require_dir
+from pipeline.errors import ConfigError
+from pipeline.robot.action import ACTION_DIM
+
+STATE_KEY, IMAGE_PREFIX, TASK_KEY = "observation.state", "observation.images.", "task"
+
+
+class Policy(Protocol):
+    """What the harness queries once per dataset step.
+
+    ``cameras``: the images it needs, ``{camera: (height, width)}`` (rendered for it only).
+    """
+
+    cameras: dict[str, tuple[int, int]]
+
+    def reset(self, episode: int, seed: int) -> None:
+        """Start of episode ``episode`` (reset with ``seed``)."""
+        ...
+
+    def select_action(self, obs: dict) -> np.ndarray | None:
+        """``obs``: ``observation.state`` [70] float32, ``observation.images.<cam>`` [H, W, 3]
+        uint8, ``task`` (the prompt). Returns the [23] hybrid action, or None to stand with the
+        upper body where it was commanded last."""
+        ...
+
+    def describe(self) -> dict:
+        """What eval_info.json records about the policy."""
+        ...
+
+
+class ReplayPolicy:
+    """Trial ``i``'s recorded actions (generate_demos/trials), one per dataset step, then the
+    last one with the walk command zeroed; a trial without a recording (rejected) stands."""
+
+    def __init__(self, trials: Path):
+        self.cameras: dict[str, tuple[int, int]] = {}
+        self.trials = require_dir(trials, "generate_demos trials (run generate_demos)")
+        self.actions: np.ndarray | None = None
+        self.k = 0
+
+    def reset(self, episode: int, seed: int) -> None:
+        from pipeline.artifacts.mcap_episode import read_episode
+        from pipeline.generate.run import trial_mcap
+        from pipeline.sim.recorder import ACTION
+
+        path = trial_mcap(self.trials, episode)
+        self.actions, self.k = None, 0
+        if not path.exists():
+            return
+        ep = read_episode(path)
+        if ep.meta.seed != seed:
+            raise ArtifactError(path, f"recorded with seed {ep.meta.seed}, episode {episode} resets with {seed}")
+        if ACTION not in ep.streams:
+            raise ArtifactError(path, f"no {ACTION} stream")
+        self.actions = np.asarray(ep.streams[ACTION].data, dtype=np.float64)
+
+    def select_action(self, obs: dict) -> np.ndarray | None:
+        if self.actions is None:
+            return None
+        if self.k < len(self.actions):
+            self.k += 1
+            return self.actions[self.k - 1]
+        hold = self.actions[-1].copy()
+        hold[17:20] = 0.0  # walk command off: stand where the replay ended
+        return hold
+
+    def describe(self) -> dict:
+        return {"type": "replay", "source": str(self.trials)}
+
+
+class CheckpointPolicy:
+    """A LeRobot ``pretrained_model/`` folder; its declared inputs must be what the harness
+    gives (the 70-D state, dataset-sized cameras) and its output the 23-D hybrid action."""
+
+    def __init__(self, path: Path, kind: str, device: str, state_dim: int, image_hw: tuple[int, int]):
+        import torch
+
+        from pipeline.policy.runtime import load_policy
+
+        self._torch = torch
+        self.path = Path(path)
+        self.inner = load_policy(self.path, device=device)
+        if self.inner.type != kind:
+            raise ArtifactError(
+                self.path / "config.json", f"type is '{self.inner.type}', evaluate.policy asks for '{kind}'"
+            )
+        cfg = self.inner.config
+        where = self.path / "config.json"
+        action = cfg.output_features.get("action")
+        if action is None or tuple(action.shape) != (ACTION_DIM,):
+            got = None if action is None else tuple(action.shape)
+            raise ArtifactError(where, f"output_features.action has shape {got}, the hybrid action is ({ACTION_DIM},)")
+        self.cameras = {}
+        for key, feat in cfg.input_features.items():
+            shape = tuple(feat.shape)
+            if key == STATE_KEY:
+                if shape != (state_dim,):
+                    raise ArtifactError(where, f"input_features.{key} has shape {shape}, the state is ({state_dim},)")
+            elif key.startswith(IMAGE_PREFIX):
+                if shape != (3, *image_hw):
+                    raise ArtifactError(where, f"input_features.{key} has shape {shape}, the dataset's images are "
+                                               f"{(3, *image_hw)}")  # fmt: skip
+                self.cameras[key[len(IMAGE_PREFIX) :]] = image_hw
+            else:
+                raise ArtifactError(where, f"input_features.{key}: an observation the harness does not provide")
+        if STATE_KEY not in cfg.input_features:
+            raise ArtifactError(where, f"input_features has no {STATE_KEY}")
+
+    def reset(self, episode: int, seed: int) -> None:
+        self._torch.manual_seed(seed)  # sampling policies (diffusion, flow) repeat per seed
+        self.inner.reset()
+
+    def select_action(self, obs: dict) -> np.ndarray:
+        torch = self._torch
+        batch = {STATE_KEY: torch.from_numpy(np.asarray(obs[STATE_KEY], np.float32))[None], TASK_KEY: [obs[TASK_KEY]]}
+        for cam in self.cameras:
+            img = torch.from_numpy(np.ascontiguousarray(obs[IMAGE_PREFIX + cam]))
+            batch[IMAGE_PREFIX + cam] = img.permute(2, 0, 1)[None].float() / 255.0
+        return self.inner.select_action(batch)[0].numpy().astype(np.float64)
+
+    def describe(self) -> dict:
+        return {"type": self.inner.type, "checkpoint": str(self.path)}
+
+
+def trained_task(path: Path) -> str | None:
+    """The task a checkpoint was trained on, from LeRobot's ``train_config.json`` beside it
+    (``dataset.repo_id`` = ``hoiforge/<task>_<stage>``, pipeline/artifacts/paths.py)."""
+    cfg = Path(path) / "train_config.json"
+    if not cfg.is_file():
+        return None
+    try:
+        repo = json.loads(cfg.read_text())["dataset"]["repo_id"]
+    except (KeyError, TypeError, ValueError) as e:
+        raise ArtifactError(cfg, f"no dataset.repo_id ({type(e).__name__})") from e
+    name = str(repo).split("/")[-1]
+    for stage in ("_generate_demos", "_render_dataset", "_source"):
+        if name.endswith(stage):
+            return name[: -len(stage)]
+    return name
+
+
+PolicyFactory = Callable[..., Policy]
+
+
+def _replay(cfg, paths, scene) -> Policy:
+    return ReplayPolicy(paths.generate_demos.trials)
+
+
+def _checkpoint(kind: str) -> PolicyFactory:
+    def make(cfg, paths, scene) -> Policy:
+        from pipeline.robot.observation import state_names
+
+        ev = cfg.evaluate
+        path = Path(ev.checkpoint) if ev.checkpoint else paths.train_policy.pretrained_model(ev.policy)
+        require_dir(path, f"{ev.policy} policy checkpoint (run train_policy, or set evaluate.checkpoint)")
+        task = trained_task(path)
+        if task != cfg.task.name and not ev.allow_other_task:
+            what = f"trained on task '{task}'" if task else "names no training task (no train_config.json)"
+            raise ArtifactError(path, f"{what}, evaluating '{cfg.task.name}' needs evaluate.allow_other_task=true")
+        render = cfg.generate_demos.render
+        return CheckpointPolicy(
+            path, kind, ev.device, len(state_names(scene.robot.joint_names)), (render.image_height, render.image_width)
+        )
+
+    return make
+
+
+_POLICIES: dict[str, PolicyFactory] = {
+    "replay": _replay,
+    "act": _checkpoint("act"),
+    "diffusion": _checkpoint("diffusion"),
+    "flow": _checkpoint("flow"),
+    "groot": _checkpoint("hoi_groot"),
+}
+
+
+def register_policy(name: str, factory: PolicyFactory) -> None:
+    """Make ``evaluate.policy: NAME`` available (``factory(cfg, paths, scene)`` builds it)."""
+    _POLICIES[name] = factory
+
+
+def make_policy(cfg, paths, scene) -> Policy:
+    """The configured policy for ``scene`` (the task's built scene)."""
+    name = cfg.evaluate.policy
+    if name not in _POLICIES:
+        raise ConfigError(f"evaluate.policy: '{name}' is not one of {sorted(_POLICIES)}")
+    return _POLICIES[name](cfg, paths, scene)

@@ -13,6 +13,7 @@ defaults:
   - train_dit: default
   - train_policy: default
   - evaluate: default
+  - report: default
   - profile: default  # last, so a profile overrides any stage's settings
   - _self_
   - override hydra/job_logging: stdout

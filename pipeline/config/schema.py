@@ -20,6 +20,7 @@ from pipeline.dataset.config import RenderConfig
 from pipeline.evaluate.config import EvaluateConfig
 from pipeline.generate.config import GenerateConfig
 from pipeline.policy.config import TrainPolicyConfig
+from pipeline.report.config import ReportConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
 from pipeline.sources.config import SourceDemoConfig
@@ -47,3 +48,4 @@ class RootConfig:
     train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)
     train_policy: TrainPolicyConfig = field(default_factory=TrainPolicyConfig)
     evaluate: EvaluateConfig = field(default_factory=EvaluateConfig)
+    report: ReportConfig = field(default_factory=ReportConfig)

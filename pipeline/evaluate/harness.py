@@ -71,11 +71,12 @@ class Harness:
 
     def __init__(self, cfg, paths):
         self.cfg, self.ev = cfg, cfg.evaluate
-        self.env = SimEnv(build_scene(cfg.robot, cfg.task, cfg.sim))
+        scene = build_scene(cfg.robot, cfg.task, cfg.sim)
+        self.policy = make_policy(cfg, paths, scene)  # first: a bad checkpoint fails before the rest
+        self.env = SimEnv(scene)
         self.env.reset(None)
         self.controller = WholeBodyController(self.env, cfg)
-        self.evaluator = SuccessEvaluator(self.env.scene)
-        self.policy = make_policy(cfg, paths, self.env.scene)
+        self.evaluator = SuccessEvaluator(scene)
         sim = cfg.sim
         self.hz = sim.dataset_hz
         self.ticks = max(1, round(sim.control_hz / sim.dataset_hz))
@@ -102,7 +103,10 @@ class Harness:
         collision_ticks, first_collision, fell, detail, invalid = 0, "", False, "", False
         steps = 0
         with EpisodeWriter(out.episode(episode), meta, mjcf=env.scene.xml, image_format="jpeg") as writer:
-            rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: ev.update(e.data))
+            # States kept and encoded after the rollout, /tf by forward kinematics of them: the
+            # same file as encoding at every tick, at a fraction of the cost (StateRecorder).
+            rec = RateRecorder(writer, env, lambda: c.action.to_vector(), lambda e: ev.update(e.data),
+                               transforms=False, defer=True)  # fmt: skip
             c.on_tick[:] = [rec]
             rec(env)
             for _ in range(self.steps):
@@ -148,6 +152,8 @@ class Harness:
                 if fell:
                     break
             c.on_tick.clear()
+            rec.flush()
+            rec.write_transforms()
             outcome = ev.result()
             reason = reason_final = ""
             if not outcome.final:

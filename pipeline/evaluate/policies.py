@@ -20,7 +20,7 @@ from typing import Protocol
 
 import numpy as np
 
-from pipeline.artifacts.errors import ArtifactError, require_dir
+from pipeline.artifacts.errors import ArtifactError, display_path, require_dir
 from pipeline.errors import ConfigError
 from pipeline.robot.action import ACTION_DIM
 
@@ -87,7 +87,7 @@ class ReplayPolicy:
         return hold
 
     def describe(self) -> dict:
-        return {"type": "replay", "source": str(self.trials)}
+        return {"type": "replay", "source": display_path(self.trials)}
 
 
 class CheckpointPolicy:
@@ -141,7 +141,7 @@ class CheckpointPolicy:
         return self.inner.select_action(batch)[0].numpy().astype(np.float64)
 
     def describe(self) -> dict:
-        return {"type": self.inner.type, "checkpoint": str(self.path)}
+        return {"type": self.inner.type, "checkpoint": display_path(self.path)}
 
 
 def trained_task(path: Path) -> str | None:

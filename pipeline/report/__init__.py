@@ -1,0 +1,1 @@
+"""The project report: tables and figures from every task's metrics files (docs/evaluate.md)."""

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Debian packages for headless MuJoCo rendering (EGL via Mesa llvmpipe) and for torchcodec's
-# video decoding (FFmpeg 5.1 libraries), and Chromium, which renders the report page in its test. Installs only what is missing, so a re-run is instant.
+# video decoding (FFmpeg 5.1 libraries), and Chromium (the report page's rendering test).
+# Installs only what is missing, so a re-run is instant.
 set -euo pipefail
 pkgs=(libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libavcodec59 libavformat59 libavutil57
       libswscale6 libswresample4 libavdevice59 libavfilter8 chromium)

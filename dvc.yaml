@@ -28,12 +28,17 @@ stages:
       - pipeline/control
       - pipeline/dataset/config.py
       - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy/__init__.py
       - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources/config.py
@@ -71,12 +76,17 @@ stages:
       - pipeline/control
       - pipeline/dataset
       - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy/__init__.py
       - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources/config.py
@@ -108,12 +118,17 @@ stages:
       - pipeline/control
       - pipeline/dataset/config.py
       - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy/__init__.py
       - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources
@@ -145,12 +160,17 @@ stages:
       - pipeline/control
       - pipeline/dataset/config.py
       - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy/__init__.py
       - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
@@ -181,12 +201,16 @@ stages:
       - pipeline/control
       - pipeline/dataset
       - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
       - pipeline/generate
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy/__init__.py
       - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
@@ -233,6 +257,9 @@ stages:
       - pipeline/control
       - pipeline/dataset/config.py
       - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/metrics
@@ -240,6 +267,8 @@ stages:
       - pipeline/paths.py
       - pipeline/policy/__init__.py
       - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources/config.py
@@ -276,6 +305,10 @@ stages:
     # LeRobot dataset, in LeRobot's format (docs/policy.md). Another choice is another output
     # folder: `dvc exp run -S train_policy.policy=act`.
     cmd: python -m stages.train_policy --params params.yaml
+  evaluate:
+    # Closed-loop rollouts of evaluate.policy (docs/evaluate.md). The default, replay, plays
+    # generate_demos' trials back: the harness check (its PSR is the generation success).
+    cmd: python -m stages.evaluate --params params.yaml
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
@@ -289,6 +322,61 @@ stages:
       - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy
+      - pipeline/evaluate
+      - pipeline/generate
+      - pipeline/hoi
+      - pipeline/paths.py
+      - pipeline/policy
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/skills
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/__init__.py
+      - stages/evaluate.py
+      - stages/runner.py
+      - assets/g1
+      - artifacts/${task.name}/generate_demos/trials
+    params:
+      - artifacts_root
+      - task
+      - robot
+      - sim
+      - control
+      - generate_demos
+      - evaluate
+    outs:
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/episodes
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/videos
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/eval_info.json:
+          cache: false
+    metrics:
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/metrics.json:
+          cache: false
+    plots:
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/plots/episodes.csv:
+          cache: false
+          x: episode
+          y: success
+          title: Closed-loop success per episode
+  report:
+    # Every task's metrics under artifacts_root go in; DVC tracks the selected task's.
+    cmd: python -m stages.report --params params.yaml
+    deps:
+      - pipeline/__init__.py
+      - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/__init__.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/paths.py
+      - pipeline/report
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources/config.py
@@ -318,3 +406,18 @@ stages:
           x: step
           y: loss
           title: train_policy training loss (flow / diffusion / ACT loss, normalized)
+      - stages/__init__.py
+      - stages/report.py
+      - stages/runner.py
+      - artifacts/${task.name}/generate_demos/stats.json
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/eval_info.json
+      - artifacts/${task.name}/evaluate/${evaluate.policy}/videos
+      - artifacts/${train_dit.group}/train_dit/metrics.json
+    params:
+      - artifacts_root
+      - task.name
+      - evaluate.policy
+      - train_dit.group
+      - report
+    outs:
+      - artifacts/report

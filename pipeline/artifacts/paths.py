@@ -218,6 +218,10 @@ class EvaluatePaths:
     def video(self, index: int, camera: str) -> Path:
         return self.videos / f"episode_{index:06d}_{camera}.mp4"
 
+    @property
+    def plots(self) -> Path:
+        return self.root / "plots" / "episodes.csv"
+
 
 @dataclass(frozen=True)
 class ReportPaths:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from pipeline.artifacts.atomic import atomic_path, write_json_atomic
+from pipeline.artifacts.atomic import atomic_path, write_json_atomic, write_text_atomic
 from pipeline.artifacts.paths import ArtifactPaths, EvaluatePaths
 from pipeline.errors import ConfigError
 from pipeline.evaluate.harness import REASONS, EpisodeResult, Harness
@@ -62,6 +62,7 @@ def evaluate(cfg, paths: ArtifactPaths, log=print) -> dict:
     with atomic_path(out.root) as tmp:
         staging = EvaluatePaths(tmp)
         staging.episodes.mkdir(parents=True)
+        staging.videos.mkdir()
         bar = tqdm(total=len(jobs), desc=f"evaluate {ev.policy} on {cfg.task.name}", unit="ep")
         results: list[EpisodeResult] = []
 
@@ -83,6 +84,12 @@ def evaluate(cfg, paths: ArtifactPaths, log=print) -> dict:
         info = eval_info(cfg, results, time.perf_counter() - t0, policy)
         write_json_atomic(staging.eval_info, info)
         write_json_atomic(staging.metrics, metrics(info))
+        rows = ["episode,success,success_final,first_success_t,sum_reward"] + [
+            f"{r.episode_ix},{int(r.success)},{int(r.success_final)},"
+            f"{'' if r.first_success_t is None else f'{r.first_success_t:.2f}'},{r.sum_reward:g}"
+            for r in results
+        ]
+        write_text_atomic(staging.plots, "\n".join(rows) + "\n")
     log(f"evaluate {ev.policy} on {cfg.task.name}: success {info['psr_ever']:.0%} ever, {info['psr_final']:.0%} "
         f"final over {len(results)} episodes ({dict(info['failures'])}) in {info['eval_s']:.0f} s")  # fmt: skip
     return info

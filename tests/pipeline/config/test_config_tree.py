@@ -277,3 +277,22 @@ def test_skill_graph_is_checked_when_the_task_loads(skills, reason):
     with pytest.raises(HoiforgeError, match=r"^tasks/box_lift.yaml: skills") as info:
         validate(cfg, "params.yaml")
     assert reason in str(info.value)
+def test_dvc_yaml_evaluate_and_report_follow_the_artifact_contract():
+    dvc = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]
+    paths = ArtifactPaths.from_config("artifacts", "${task.name}")
+    ev = paths.evaluate("${evaluate.policy}")
+
+    def rel(p: Path) -> str:
+        return str(p.relative_to(PROJECT_ROOT))
+
+    def names(entries) -> list[str]:
+        return [next(iter(o)) if isinstance(o, dict) else o for o in entries]
+
+    stage = dvc["evaluate"]
+    assert rel(paths.generate_demos.trials) in stage["deps"]
+    assert names(stage["outs"]) == [rel(ev.episodes), rel(ev.videos), rel(ev.eval_info)]
+    assert names(stage["metrics"]) == [rel(ev.metrics)]
+    assert names(stage["plots"]) == [rel(ev.plots)]
+    report = dvc["report"]
+    assert {rel(ev.eval_info), rel(ev.videos), rel(paths.generate_demos.stats)} <= set(report["deps"])
+    assert names(report["outs"]) == [rel(paths.report.root)]

@@ -73,6 +73,12 @@ def test_repro_then_noop(repo):
     summary = json.loads((repo / "artifacts/box_lift/train_dit/metrics.json").read_text())
     assert summary["data"]["episodes"] == {"box_lift": {"train": 1, "held_out": 1}}
     assert {"model", "nearest_neighbour", "mean_trajectory"} <= set(summary["tasks"]["box_lift"])
+    # The replay policy in closed loop succeeds exactly where generation did (the harness check).
+    info = json.loads((repo / "artifacts/box_lift/evaluate/replay/eval_info.json").read_text())
+    trials = [json.loads((repo / f"artifacts/box_lift/generate_demos/trials/trial_{i:06d}.json").read_text())
+              for i in range(info["episodes"])]  # fmt: skip
+    assert [e["success"] for e in info["per_episode"]] == [t["accepted"] for t in trials]
+    assert "Closed-loop policy success" in (repo / "artifacts/report/report.html").read_text()
     second = run_in(repo, DVC, "repro", check=True)
     assert ran(second) == set()
     assert "up to date" in second.stdout
@@ -116,6 +122,10 @@ def test_exp_run_set_param_profile(repo):
         "generate_demos.num_demos=1",
         "-S",
         "train_dit.train.steps=20",
+        "-S",
+        "evaluate.episodes=1",
+        "-S",
+        "evaluate.video.count=0",
         check=True,
     )
     assert "scene_check" in ran(proc)

@@ -33,3 +33,6 @@ generate_demos:
   render:
     image_height: 64
     image_width: 64
+evaluate:
+  episodes: 2
+  video: {count: 1, width: 160, height: 120}

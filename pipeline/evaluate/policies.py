@@ -54,9 +54,15 @@ class ReplayPolicy:
     """Trial ``i``'s recorded actions (generate_demos/trials), one per dataset step, then the
     last one with the walk command zeroed; a trial without a recording (rejected) stands."""
 
-    def __init__(self, trials: Path):
+    def __init__(self, trials: Path, episodes: range):
+        from pipeline.generate.run import trial_json
+
         self.cameras: dict[str, tuple[int, int]] = {}
         self.trials = require_dir(trials, "generate_demos trials (run generate_demos)")
+        for i in episodes:  # an episode past the trials generation ran has nothing to compare with
+            if not trial_json(self.trials, i).exists():
+                raise ArtifactError(trial_json(self.trials, i), f"generate_demos did not run trial {i} "
+                                    f"(evaluate.episodes reaches past its trials)")  # fmt: skip
         self.actions: np.ndarray | None = None
         self.k = 0
 
@@ -67,7 +73,7 @@ class ReplayPolicy:
 
         path = trial_mcap(self.trials, episode)
         self.actions, self.k = None, 0
-        if not path.exists():
+        if not path.exists():  # rejected, its episode not kept
             return
         ep = read_episode(path)
         if ep.meta.seed != seed:
@@ -165,7 +171,8 @@ PolicyFactory = Callable[..., Policy]
 
 
 def _replay(cfg, paths, scene) -> Policy:
-    return ReplayPolicy(paths.generate_demos.trials)
+    ev = cfg.evaluate
+    return ReplayPolicy(paths.generate_demos.trials, range(ev.first_episode, ev.first_episode + ev.episodes))
 
 
 def _checkpoint(kind: str) -> PolicyFactory:

@@ -146,9 +146,10 @@ def test_lerobot_checkpoint_runs_closed_loop(generated, act_checkpoint):
          "input_features.observation.images.ego has shape (3, 64, 64)"),
         (["task=box_lift", "evaluate.policy=act", "CKPT"], "trained on task 'push_button'"),
         (["evaluate.video.cameras=[nope]"], "evaluate.video.cameras: nope"),
+        ([f"evaluate.episodes={TRIALS + 1}"], f"generate_demos did not run trial {TRIALS}"),
     ],
     ids=["unknown-policy", "zero-episodes", "missing-checkpoint", "other-type", "other-image-size", "other-task",
-         "unknown-camera"],
+         "unknown-camera", "past-the-trials"],
 )  # fmt: skip
 def test_bad_input_is_one_line_and_writes_nothing(generated, act_checkpoint, tmp_path, overrides, fragment):
     root, _ = generated

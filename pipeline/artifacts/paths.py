@@ -180,16 +180,6 @@ class GeneratePaths:
 
 
 @dataclass(frozen=True)
-class TrainPolicyPaths:
-    """``artifacts/<task>/train_policy/<policy>/``: one trained policy in LeRobot's format."""
-
-    root: Path
-
-    def pretrained_model(self, policy: str) -> Path:
-        return self.root / policy / "pretrained_model"
-
-
-@dataclass(frozen=True)
 class EvaluatePaths:
     """``artifacts/<task>/evaluate/<policy>/``: one policy's closed-loop evaluation."""
 
@@ -284,10 +274,6 @@ class ArtifactPaths:
     @property
     def generate_demos(self) -> GeneratePaths:
         return GeneratePaths(self.task_root / "generate_demos")
-
-    @property
-    def train_policy(self) -> TrainPolicyPaths:
-        return TrainPolicyPaths(self.task_root / "train_policy")
 
     def evaluate(self, policy: str) -> EvaluatePaths:
         return EvaluatePaths(self.task_root / "evaluate" / policy)

@@ -151,20 +151,22 @@ class CheckpointPolicy:
 
 
 def trained_task(path: Path) -> str | None:
-    """The task a checkpoint was trained on, from LeRobot's ``train_config.json`` beside it
-    (``dataset.repo_id`` = ``hoiforge/<task>_<stage>``, pipeline/artifacts/paths.py)."""
-    cfg = Path(path) / "train_config.json"
-    if not cfg.is_file():
-        return None
+    """The task a checkpoint was trained on: LeRobot's ``train_config.json`` beside it
+    (``dataset.repo_id`` = ``hoiforge/<task>_<stage>``, pipeline/artifacts/paths.py), or the
+    ``metrics.json`` train_policy writes next to ``pretrained_model/`` (``data.dataset`` =
+    ``<task>/<stage>/lerobot``); None when neither names one."""
+    path = Path(path)
+    lerobot, ours = path / "train_config.json", path.parent / "metrics.json"
     try:
-        repo = json.loads(cfg.read_text())["dataset"]["repo_id"]
+        if lerobot.is_file():
+            name = str(json.loads(lerobot.read_text())["dataset"]["repo_id"]).split("/")[-1]
+            return next((name[: -len(s)] for s in ("_generate_demos", "_render_dataset") if name.endswith(s)), name)
+        if ours.is_file():
+            dataset = json.loads(ours.read_text()).get("data", {}).get("dataset")
+            return str(dataset).split("/")[0] if dataset else None
     except (KeyError, TypeError, ValueError) as e:
-        raise ArtifactError(cfg, f"no dataset.repo_id ({type(e).__name__})") from e
-    name = str(repo).split("/")[-1]
-    for stage in ("_generate_demos", "_render_dataset", "_source"):
-        if name.endswith(stage):
-            return name[: -len(stage)]
-    return name
+        raise ArtifactError(lerobot if lerobot.is_file() else ours, f"unreadable ({type(e).__name__}: {e})") from e
+    return None
 
 
 PolicyFactory = Callable[..., Policy]
@@ -180,11 +182,11 @@ def _checkpoint(kind: str) -> PolicyFactory:
         from pipeline.robot.observation import state_names
 
         ev = cfg.evaluate
-        path = Path(ev.checkpoint) if ev.checkpoint else paths.train_policy.pretrained_model(ev.policy)
+        path = Path(ev.checkpoint) if ev.checkpoint else paths.train_policy.policy(ev.policy).pretrained_model
         require_dir(path, f"{ev.policy} policy checkpoint (run train_policy, or set evaluate.checkpoint)")
         task = trained_task(path)
         if task != cfg.task.name and not ev.allow_other_task:
-            what = f"trained on task '{task}'" if task else "names no training task (no train_config.json)"
+            what = f"trained on task '{task}'" if task else "names no training task"
             raise ArtifactError(path, f"{what}, evaluating '{cfg.task.name}' needs evaluate.allow_other_task=true")
         render = cfg.generate_demos.render
         return CheckpointPolicy(

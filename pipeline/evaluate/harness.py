@@ -59,12 +59,6 @@ class EpisodeResult:
     detail: str = ""
     video_paths: list[str] = field(default_factory=list)
 
-    @property
-    def control_rtf(self) -> float:
-        """Simulated s per wall s of the rollout itself (policy inference and rendering out)."""
-        loop = self.wall_s - self.policy_s - self.render_s
-        return self.sim_s / loop if loop > 0 else float("nan")
-
 
 class Harness:
     """Rolls out the configured policy; built once per worker (scene, controller, policy)."""

@@ -325,6 +325,7 @@ stages:
       - pipeline/evaluate
       - pipeline/generate
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/policy
       - pipeline/report/__init__.py
@@ -375,6 +376,7 @@ stages:
       - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
+      - pipeline/native_logs.py
       - pipeline/paths.py
       - pipeline/report
       - pipeline/robot

@@ -11,7 +11,9 @@ throughput).
 
 - ``replay_psr`` must equal ``generation_success`` (trials 0..N-1 accepted / N).
 - ``rollout_rtf``: simulated s per wall s of the rollouts, policy inference and rendering
-  excluded (the replay policy renders nothing); target >= 0.7 x ``bare_rtf``.
+  excluded (the replay policy renders nothing); target >= 0.7 x ``bare_rtf``. Each rollout and
+  the bare replay right after it are one pair (benchmarks/paired.py): ``rtf_ratio_paired`` is
+  the median of the per-pair ratios (wall time; ``_cpu``: process CPU time).
 Writes benchmarks/results/evaluate.json.
 
     python benchmarks/evaluate.py [--task box_lift] [--episodes 10] [--artifacts-root DIR]
@@ -31,6 +33,7 @@ sys.path.insert(0, str(ROOT))  # run as a plain script from anywhere
 from tqdm import tqdm  # noqa: E402
 
 from benchmarks.generate import BareController, load  # noqa: E402
+from benchmarks.paired import summarize_pairs  # noqa: E402
 from benchmarks.report import write_result  # noqa: E402
 from pipeline.artifacts.paths import ArtifactPaths, EvaluatePaths  # noqa: E402
 from pipeline.config.compose import compose  # noqa: E402
@@ -75,11 +78,20 @@ def bench(task: str, profile: str, episodes: int, root: Path) -> dict:
         out = EvaluatePaths(Path(tmp))
         out.episodes.mkdir(parents=True)
         rows, wall0 = [], time.perf_counter()
+        pairs: dict[str, list[float]] = {"roll": [], "bare": [], "roll_cpu": [], "bare_cpu": []}
         for i in tqdm(range(episodes), desc=f"benchmark evaluate {task}", unit="ep"):
-            rows.append(harness.run(i, out, video=False))
-            if trials[i].accepted:
-                bare.replay(trial_mcap(paths.generate_demos.trials, i))
+            c0 = time.process_time()
+            r = harness.run(i, out, video=False)
+            cpu = time.process_time() - c0 - r.policy_s
+            rows.append(r)
+            if trials[i].accepted:  # one pair: this rollout and the bare replay of its actions
+                sim, bare_wall, bare_cpu = bare.replay(trial_mcap(paths.generate_demos.trials, i))
+                pairs["roll"].append(r.sim_s / (r.wall_s - r.policy_s - r.render_s))
+                pairs["roll_cpu"].append(r.sim_s / cpu)
+                pairs["bare"].append(sim / bare_wall)
+                pairs["bare_cpu"].append(sim / bare_cpu)
         wall = time.perf_counter() - wall0
+    paired = summarize_pairs(pairs["roll"], pairs["bare"], pairs["roll_cpu"], pairs["bare_cpu"])
     base = bare.summary()
     sim_s = sum(r.sim_s for r in rows)
     loop_s = sum(r.wall_s - r.policy_s - r.render_s for r in rows)
@@ -97,6 +109,11 @@ def bench(task: str, profile: str, episodes: int, root: Path) -> dict:
         "bare_rtf": base["rtf"],
         "raw_rtf": base["raw_rtf"],
         "rtf_ratio": rollout_rtf / base["rtf"] if base["rtf"] else None,
+        # per episode: the rollout's real-time factor / its bare replay's (median, IQR, pairs)
+        "rtf_ratio_paired": paired["ratio"],
+        "rtf_ratio_paired_iqr": paired["ratio_iqr"],
+        "rtf_ratio_paired_cpu": paired.get("ratio_cpu"),
+        "pairs": paired["blocks"],
         "rollout_physics_share": sum(r.physics_wall_s for r in rows) / loop_s,
         "policy_s_per_step": sum(r.policy_s for r in rows) / max(1, sum(r.steps for r in rows)),
         "rollout_sim_s": sim_s,
@@ -120,7 +137,8 @@ def main() -> None:
         r = bench(args.task, args.profile, args.episodes, root)
     print(f"{args.task}: replay PSR {r['replay_psr']:.0%} vs generation success {r['generation_success']:.0%} "
           f"(per episode {'equal' if r['per_episode_match'] else r['mismatched_episodes']}); rollout RTF "
-          f"{r['rollout_rtf']:.2f} vs bare controller {r['bare_rtf']:.2f} (ratio {r['rtf_ratio']:.2f}), "
+          f"{r['rollout_rtf']:.2f} vs bare controller {r['bare_rtf']:.2f} (ratio {r['rtf_ratio']:.2f}, paired median "
+          f"{r['rtf_ratio_paired']:.2f}, CPU {r['rtf_ratio_paired_cpu']:.2f}), "
           f"raw physics {r['raw_rtf']:.1f}")  # fmt: skip
     path = write_result(args.out, {"benchmark": "evaluate", "profile": args.profile, **r})
     print(f"wrote {path}")

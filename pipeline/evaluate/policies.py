@@ -93,7 +93,7 @@ class ReplayPolicy:
         return hold
 
     def describe(self) -> dict:
-        return {"type": "replay", "source": display_path(self.trials)}
+        return {"type": "replay", "source": "generate_demos/trials"}  # the task's, under any artifacts root
 
 
 class CheckpointPolicy:

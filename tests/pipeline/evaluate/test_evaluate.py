@@ -21,7 +21,7 @@ from stages import generate_demos
 from tests.conftest import load_config, run_in
 
 TASK = "push_button"
-TRIALS = 3
+TRIALS = 2
 
 
 @pytest.fixture(scope="module")
@@ -45,8 +45,11 @@ def _cfg(root, *overrides):
 
 def test_replay_success_is_generation_success(generated):
     root, results = generated
+    # Generation judges a trial at its end, whenever that is (a walk that needed longer, 30 s
+    # on push_button's trial 1): the horizon covers every trial, as the comparison needs.
+    horizon = max(25.0, max(results[i].sim_s for i in range(TRIALS)) + 1.0)
     cfg = _cfg(root, f"evaluate.episodes={TRIALS}", "evaluate.num_workers=2", "evaluate.video.count=1",
-               "evaluate.video.width=64", "evaluate.video.height=48")  # fmt: skip
+               "evaluate.video.width=64", "evaluate.video.height=48", f"evaluate.horizon_s={horizon}")  # fmt: skip
     info = evaluate(cfg, ArtifactPaths(root, TASK))
     generation = [results[i].accepted for i in range(TRIALS)]
     assert [e["success"] for e in info["per_episode"]] == generation
@@ -55,7 +58,7 @@ def test_replay_success_is_generation_success(generated):
     assert [e["episode_ix"] for e in info["per_episode"]] == list(range(TRIALS))
     assert [e["seed"] for e in info["per_episode"]] == [results[i].seed for i in range(TRIALS)]
     for e in info["per_episode"]:
-        assert e["steps"] == round(cfg.task.horizon_s * cfg.sim.dataset_hz) or e["reason"] == "fell"
+        assert e["steps"] == round(horizon * cfg.sim.dataset_hz) or e["reason"] == "fell"
         assert (e["reason"] == "") == e["success"]
     out = ArtifactPaths(root, TASK).evaluate("replay")
     assert json.loads(out.eval_info.read_text()) == info

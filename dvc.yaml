@@ -30,7 +30,6 @@ stages:
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
@@ -78,7 +77,6 @@ stages:
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
@@ -120,7 +118,6 @@ stages:
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
@@ -162,7 +159,6 @@ stages:
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
@@ -259,7 +255,6 @@ stages:
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/metrics
@@ -305,6 +300,49 @@ stages:
     # LeRobot dataset, in LeRobot's format (docs/policy.md). Another choice is another output
     # folder: `dvc exp run -S train_policy.policy=act`.
     cmd: python -m stages.train_policy --params params.yaml
+    deps:
+      - pipeline/__init__.py
+      - pipeline/artifacts
+      - pipeline/config
+      - pipeline/control
+      - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/native_logs.py
+      - pipeline/paths.py
+      - pipeline/policy
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/spatial.py
+      - pipeline/task
+      - stages/runner.py
+      - stages/train_policy.py
+      - artifacts/${task.name}/${train_policy.source_stage}/lerobot
+    params:
+      - artifacts_root
+      - seed
+      - task.name
+      - train_policy
+    outs:
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/pretrained_model
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/best_model
+      # The training state resumes a run of the same config (fingerprint); kept across runs.
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/training_state.pt:
+          persist: true
+    metrics:
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/metrics.json:
+          cache: false
+    plots:
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/dvclive/plots/metrics/train/loss.tsv:
+          cache: false
+          persist: true
+          x: step
+          y: loss
+          title: train_policy training loss (flow / diffusion / ACT loss, normalized)
   evaluate:
     # Closed-loop rollouts of evaluate.policy (docs/evaluate.md). The default, replay, plays
     # generate_demos' trials back: the harness check (its PSR is the generation success).
@@ -317,11 +355,6 @@ stages:
       - pipeline/control
       - pipeline/dataset/config.py
       - pipeline/errors.py
-      - pipeline/generate/config.py
-      - pipeline/hoi
-      - pipeline/native_logs.py
-      - pipeline/paths.py
-      - pipeline/policy
       - pipeline/evaluate
       - pipeline/generate
       - pipeline/hoi
@@ -335,7 +368,6 @@ stages:
       - pipeline/skills
       - pipeline/spatial.py
       - pipeline/task
-      - stages/__init__.py
       - stages/evaluate.py
       - stages/runner.py
       - assets/g1
@@ -373,19 +405,20 @@ stages:
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
-      - pipeline/generate/__init__.py
       - pipeline/generate/config.py
       - pipeline/hoi
       - pipeline/native_logs.py
       - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
       - pipeline/report
       - pipeline/robot
       - pipeline/sim
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - stages/report.py
       - stages/runner.py
-      - stages/train_policy.py
       - artifacts/${task.name}/${train_policy.source_stage}/lerobot
     params:
       - artifacts_root

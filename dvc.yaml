@@ -303,6 +303,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py
@@ -317,6 +318,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/runner.py
@@ -366,6 +368,7 @@ stages:
       - pipeline/robot
       - pipeline/sim
       - pipeline/skills
+      - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
       - stages/evaluate.py
@@ -400,6 +403,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/artifacts
+      - pipeline/checks.py
       - pipeline/config
       - pipeline/control
       - pipeline/errors.py

@@ -277,6 +277,8 @@ def test_skill_graph_is_checked_when_the_task_loads(skills, reason):
     with pytest.raises(HoiforgeError, match=r"^tasks/box_lift.yaml: skills") as info:
         validate(cfg, "params.yaml")
     assert reason in str(info.value)
+
+
 def test_dvc_yaml_evaluate_and_report_follow_the_artifact_contract():
     dvc = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]
     paths = ArtifactPaths.from_config("artifacts", "${task.name}")

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from pipeline.artifacts.atomic import write_bytes_atomic
+from pipeline.artifacts.atomic import atomic_path
 
 PALETTE = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75),
            (227, 119, 194), (127, 127, 127)]  # fmt: skip
@@ -26,6 +26,12 @@ def _png(img: Image.Image) -> bytes:
     buf = io.BytesIO()
     img.save(buf, format="PNG", optimize=True)
     return buf.getvalue()
+
+
+def write_png(path: Path, img: Image.Image) -> Path:
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(_png(img))
+    return Path(path)
 
 
 def _axes(draw: ImageDraw.ImageDraw, title: str, ylabel: str, lo: float, hi: float) -> None:
@@ -76,7 +82,7 @@ def bar_chart(path: Path, title: str, groups: list[str], series: dict[str, list[
         label = label.rotate(35, expand=True)
         img.paste(label, (int(x0 + slot * 0.4 - label.width), H - BOTTOM + 4), label)
     _legend(draw, names)
-    return write_bytes_atomic(path, _png(img))
+    return write_png(path, img)
 
 
 def line_chart(path: Path, title: str, curves: dict[str, tuple[np.ndarray, np.ndarray]], xlabel: str = "",
@@ -111,7 +117,7 @@ def line_chart(path: Path, title: str, curves: dict[str, tuple[np.ndarray, np.nd
         else:
             draw.line(pts, fill=PALETTE[s % 8], width=2)
     _legend(draw, list(prepared))
-    return write_bytes_atomic(path, _png(img))
+    return write_png(path, img)
 
 
 def frame_strip(path: Path, frames: list[np.ndarray], labels: list[str]) -> Path:
@@ -122,4 +128,4 @@ def frame_strip(path: Path, frames: list[np.ndarray], labels: list[str]) -> Path
     for k, (frame, label) in enumerate(zip(frames, labels, strict=True)):
         img.paste(Image.fromarray(frame), (k * w, 0))
         draw.text((k * w + w // 2, h + 10), label, fill="black", font=_font(12), anchor="mm")
-    return write_bytes_atomic(path, _png(img))
+    return write_png(path, img)

@@ -306,6 +306,7 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py
@@ -406,6 +407,7 @@ stages:
       - pipeline/checks.py
       - pipeline/config
       - pipeline/control
+      - pipeline/dataset/config.py
       - pipeline/errors.py
       - pipeline/evaluate/__init__.py
       - pipeline/evaluate/config.py

@@ -19,6 +19,7 @@ import numpy as np
 
 from pipeline.artifacts.mcap_episode import EpisodeWriter
 from pipeline.artifacts.paths import EvaluatePaths
+from pipeline.control.facade.config import ControllerConfig
 from pipeline.control.facade.controller import COLLIDED, FELL, WholeBodyController
 from pipeline.evaluate.policies import IMAGE_PREFIX, STATE_KEY, TASK_KEY, make_policy
 from pipeline.evaluate.video import write_mp4
@@ -69,7 +70,7 @@ class Harness:
         self.policy = make_policy(cfg, paths, scene)  # first: a bad checkpoint fails before the rest
         self.env = SimEnv(scene)
         self.env.reset(None)
-        self.controller = WholeBodyController(self.env, cfg)
+        self.controller = WholeBodyController(self.env, ControllerConfig.of(cfg))
         self.evaluator = SuccessEvaluator(scene)
         sim = cfg.sim
         self.hz = sim.dataset_hz

@@ -17,6 +17,7 @@ import torch
 from tqdm import tqdm
 
 from pipeline.artifacts.atomic import atomic_path
+from pipeline.artifacts.live import open_live
 from pipeline.errors import HoiforgeError
 from pipeline.policy.data import BatchSampler
 
@@ -105,7 +106,7 @@ def train(policy, pre, sampler: BatchSampler, val_sampler: BatchSampler | None, 
         torch.set_rng_state(state["torch_rng"])
         rng.bit_generator.state = state["numpy_rng"]
         start, best = int(state["step"]), state["best"]
-    live = _live(live_dir, resume=start > 0)
+    live = open_live(live_dir, resume=start > 0)
     result = TrainResult(steps=start, resumed_from=start, best_step=best["step"], best_val=best["val"])
     t0 = time.perf_counter()
     policy.train()
@@ -151,11 +152,3 @@ def train(policy, pre, sampler: BatchSampler, val_sampler: BatchSampler | None, 
     result.wall_s = time.perf_counter() - t0
     policy.eval()
     return result
-
-
-def _live(live_dir: Path | None, resume: bool):
-    if live_dir is None:
-        return None
-    from dvclive import Live
-
-    return Live(str(live_dir), resume=resume, save_dvc_exp=False, dvcyaml=None, report=None)

@@ -378,7 +378,8 @@ stages:
       - artifacts/${task.name}/generate_demos/trials
     params:
       - artifacts_root
-      - task
+      - task.name
+      - task_digest
       - robot
       - sim
       - control

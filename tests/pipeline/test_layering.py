@@ -21,6 +21,8 @@ LAYERS: list[set[str]] = [
     {"skills", "sources"},  # source demonstrations and their skill annotation
     {"hoi", "generate"},  # the generators: key-action DiT, MimicGen-style generation
     {"policy"},  # policies trained on the generated datasets (their text encoders are hoi's)
+    {"evaluate"},  # closed-loop rollouts of any policy (generation's initial states, the controller)
+    {"report"},  # tables and figures from every stage's metrics files
     {"config"},  # the root schema that gathers every package's config
 ]
 LAYER = {unit: i for i, units in enumerate(LAYERS) for unit in units}

@@ -333,9 +333,11 @@ stages:
     outs:
       - artifacts/${task.name}/train_policy/${train_policy.policy}/pretrained_model
       - artifacts/${task.name}/train_policy/${train_policy.policy}/best_model
-      # The training state resumes a run of the same config (fingerprint); kept across runs.
-      - artifacts/${task.name}/train_policy/${train_policy.policy}/training_state.pt:
-          persist: true
+      # The training state resumes a killed run of the same config (by hand: the stage resumes it;
+      # it refuses a state of another config). Not persisted: when DVC re-runs the stage for
+      # changed params or data it removes the old state first, so an experiment never meets a
+      # state of another config (its resume under `dvc repro` is lost with it).
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/training_state.pt
     metrics:
       - artifacts/${task.name}/train_policy/${train_policy.policy}/metrics.json:
           cache: false

@@ -40,7 +40,9 @@ from pipeline.config.compose import compose  # noqa: E402
 from pipeline.config.validate import validate  # noqa: E402
 from pipeline.evaluate.harness import Harness  # noqa: E402
 from pipeline.generate.run import load_results, prepare_trials_dir, run_trials, trial_mcap  # noqa: E402
-from stages import annotate_skills, generate_demos, source_demo  # noqa: E402
+from pipeline.generate.runner import build_runner  # noqa: E402
+from pipeline.skills.annotate import annotate_source  # noqa: E402
+from pipeline.sources.demo import record_source_demo  # noqa: E402
 
 
 def _config(task: str, profile: str, episodes: int, root: Path):
@@ -58,12 +60,12 @@ def ensure_trials(task: str, profile: str, episodes: int, root: Path) -> dict:
         return have
     cfg = load(task, profile, episodes)
     if not paths.annotate_skills.skills.exists():
-        source_demo.run(cfg, paths)
-        annotate_skills.run(cfg, paths)
+        record_source_demo(cfg, paths)
+        annotate_source(cfg, paths)
     prepare_trials_dir(paths.generate_demos.trials, "benchmark")
 
     def make():
-        return generate_demos.build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
+        return build_runner(cfg, str(paths.annotate_skills.skills), str(paths.annotate_skills.episode))
 
     return run_trials(make, paths.generate_demos.trials, cfg.generate_demos)
 

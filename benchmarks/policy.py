@@ -45,7 +45,7 @@ def _fresh(cfg, paths: ArtifactPaths, choice: str) -> LoadedPolicy:
     from lerobot.datasets.utils import dataset_to_policy_features
 
     from pipeline.policy.factory import make_policy_and_processors
-    from stages.train_policy import policy_config
+    from pipeline.policy.build import policy_config
 
     tc = replace(cfg.train_policy, policy=choice)
     meta = LeRobotDatasetMetadata("local/bench", root=paths.generate_demos.dataset)

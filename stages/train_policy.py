@@ -12,31 +12,22 @@ best_model/ (lowest held-out loss), training_state.pt (resume), dvclive/, metric
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 
 import torch
 
-from pipeline.artifacts.atomic import atomic_path, write_json_atomic
+from pipeline.artifacts.atomic import write_json_atomic
 from pipeline.artifacts.lerobot_io import IMAGE_PREFIX, STATE_KEY
 from pipeline.artifacts.paths import ArtifactPaths
 from pipeline.config.schema import RootConfig
 from pipeline.errors import HoiforgeError
+from pipeline.policy.build import export, fingerprint, policy_config
 from pipeline.policy.data import BatchSampler, load_policy_data
-from pipeline.policy.factory import make_config, make_policy_and_processors, policy_type
+from pipeline.policy.factory import make_policy_and_processors, policy_type
 from pipeline.policy.training import TrainSettings, train
 from pipeline.robot.action import ACTION_DIM
 from stages.runner import run_stage
 
 STATE_DIM = 70  # pipeline/robot/observation.py
-
-
-def export(policy, pre, post, path) -> None:
-    """``path`` in LeRobot's pretrained-model layout, atomically."""
-    with atomic_path(path) as tmp:
-        policy.save_pretrained(tmp)
-        pre.save_pretrained(tmp)
-        post.save_pretrained(tmp)
 
 
 def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
@@ -82,26 +73,6 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
         "chunk": {"size": getattr(pcfg, "chunk_size", getattr(pcfg, "horizon", None)),
                   "executed": pcfg.n_action_steps},
     })  # fmt: skip
-
-
-def policy_config(tc):
-    """The LeRobot config of the chosen policy: its fields from ``train_policy.policies``, the
-    shared ``normalization``."""
-    from lerobot.configs.types import NormalizationMode
-
-    try:
-        norm = {k: NormalizationMode(v) for k, v in tc.normalization.items()}
-    except ValueError as e:
-        raise HoiforgeError(f"train_policy.normalization: {e}") from e
-    args = dict(tc.policies.get(tc.policy) or {})
-    return make_config(tc.policy, {**args, "normalization_mapping": norm})
-
-
-def fingerprint(pcfg, tc, digest: str, seed: int, n_val: int) -> str:
-    """What a training state depends on (resume refuses a state with another fingerprint)."""
-    train_keys = {k: v for k, v in dataclasses.asdict(tc.train).items() if k in ("steps", "batch_size")}
-    parts = [pcfg.type, dataclasses.asdict(pcfg), train_keys, digest, seed, n_val, tc.camera]
-    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
 if __name__ == "__main__":

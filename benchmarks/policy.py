@@ -44,8 +44,8 @@ def _fresh(cfg, paths: ArtifactPaths, choice: str) -> LoadedPolicy:
     from lerobot.datasets.lerobot_dataset import LeRobotDatasetMetadata
     from lerobot.datasets.utils import dataset_to_policy_features
 
-    from pipeline.policy.factory import make_policy_and_processors
     from pipeline.policy.build import policy_config
+    from pipeline.policy.factory import make_policy_and_processors
 
     tc = replace(cfg.train_policy, policy=choice)
     meta = LeRobotDatasetMetadata("local/bench", root=paths.generate_demos.dataset)

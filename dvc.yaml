@@ -40,6 +40,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
@@ -87,6 +88,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
@@ -128,6 +130,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources
       - pipeline/spatial.py
       - pipeline/task
@@ -266,6 +269,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
@@ -319,6 +323,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
@@ -423,6 +428,7 @@ stages:
       - pipeline/report
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task

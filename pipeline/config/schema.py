@@ -10,19 +10,16 @@ from dataclasses import dataclass, field
 
 from omegaconf import MISSING
 
-from pipeline.config.stages import (
-    AnnotateSkillsConfig,
-    SceneCheckConfig,
-    TrainDitConfig,
-)
-from pipeline.control.config import ControlConfig
+from pipeline.control.config import ControlConfig, SceneCheckConfig
 from pipeline.dataset.config import RenderConfig
 from pipeline.evaluate.config import EvaluateConfig
 from pipeline.generate.config import GenerateConfig
+from pipeline.hoi.config import TrainDitConfig
 from pipeline.policy.config import TrainPolicyConfig
 from pipeline.report.config import ReportConfig
 from pipeline.robot.config import RobotConfig
 from pipeline.sim.config import SimConfig
+from pipeline.skills.config import AnnotateSkillsConfig
 from pipeline.sources.config import SourceDemoConfig
 from pipeline.task.schema import TaskConfig
 

@@ -1,7 +1,7 @@
 """Config schemas of the HOI library parts (fields ``MISSING``: values live in
 ``conf/train_dit``). The model's own schemas are in :mod:`pipeline.hoi.dit.configuration_dit`;
 key actions in :mod:`pipeline.hoi.keyactions`, windows in :mod:`pipeline.hoi.windows`,
-training in :mod:`pipeline.hoi.training`."""
+training in :mod:`pipeline.hoi.training`; ``TrainDitConfig`` gathers them."""
 
 from __future__ import annotations
 
@@ -11,6 +11,9 @@ from enum import StrEnum
 from omegaconf import MISSING
 
 from pipeline.checks import at_least, constrained, in_range, positive
+from pipeline.hoi.dit.configuration_dit import DiffusionConfig, DitConfig, SamplingConfig
+from pipeline.hoi.keyactions import KeyActionConfig
+from pipeline.hoi.windows import WindowConfig
 
 
 class Normalization(StrEnum):
@@ -98,3 +101,26 @@ class TrainConfig:
     log_every: int = positive()
     checkpoint_every: int = positive()
     resume: bool = MISSING
+
+
+@dataclass
+class TrainDitConfig:
+    """``train_dit``: the SimGenHOI key-action DiT, trained across the configured tasks."""
+
+    group: str = MISSING  # artifacts/<group>/train_dit holds the model (default: the task's name)
+    # The selected task's episodes, artifacts/<task>/<source_stage>/episodes: the DVC dependency.
+    source_stage: str = MISSING
+    # More {task, stage} episode sources (other tasks: one model across tasks). Read and
+    # fingerprinted by the stage, but not DVC dependencies (DVC cannot template a list of deps).
+    extra_sources: list[EpisodeSource] = MISSING
+    data: HoiDataConfig = MISSING
+    keyactions: KeyActionConfig = MISSING
+    window: WindowConfig = MISSING
+    text: TextConfig = MISSING
+    bps: BpsConfig = MISSING
+    model: DitConfig = MISSING
+    diffusion: DiffusionConfig = MISSING
+    sampling: SamplingConfig = MISSING
+    postprocess: PostprocessConfig = MISSING  # generated keys: object at rest, feet locked
+    train: TrainConfig = MISSING
+    eval: HoiEvalConfig = MISSING

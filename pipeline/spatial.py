@@ -1,5 +1,6 @@
 """Small spatial helpers shared by every layer: rotations (quaternions are wxyz, MuJoCo's
-convention, throughout), MuJoCo id masks and palm-site sides. Depends on numpy and MuJoCo only."""
+convention, throughout), MuJoCo ids by name, id masks and palm-site sides. Depends on numpy,
+MuJoCo and the project's error type only."""
 
 from __future__ import annotations
 
@@ -8,6 +9,8 @@ from collections.abc import Iterable
 
 import mujoco
 import numpy as np
+
+from pipeline.errors import ConfigError
 
 # -- rotations -------------------------------------------------------------------------------
 
@@ -82,6 +85,31 @@ def quat_yaw(quat_wxyz) -> float:
 
 
 # -- MuJoCo ids --------------------------------------------------------------------------------
+# -- MuJoCo ids --------------------------------------------------------------------------------
+
+_KINDS = {
+    "body": mujoco.mjtObj.mjOBJ_BODY,
+    "site": mujoco.mjtObj.mjOBJ_SITE,
+    "joint": mujoco.mjtObj.mjOBJ_JOINT,
+    "geom": mujoco.mjtObj.mjOBJ_GEOM,
+    "actuator": mujoco.mjtObj.mjOBJ_ACTUATOR,
+    "camera": mujoco.mjtObj.mjOBJ_CAMERA,
+}
+
+
+def mj_id(model, kind: str, name: str, *, optional: bool = False, where: str = "the scene") -> int:
+    """MuJoCo's id of the ``kind`` (body, site, joint, geom, actuator, camera) named ``name``.
+
+    A missing name raises ``ConfigError`` ``"<where>: no <kind> '<name>' in the model"``
+    (``where`` names the config key the name came from); ``optional=True`` returns MuJoCo's
+    "none", -1, instead, for lookups where a missing name is an answer (a point that may be a
+    site or a body)."""
+    i = mujoco.mj_name2id(model, _KINDS[kind], name)
+    if i < 0 and not optional:
+        raise ConfigError(f"{where}: no {kind} '{name}' in the model")
+    return int(i)
+
+
 # Boolean masks over MuJoCo ids: indexing one is ~10x cheaper than ``np.isin`` in code that
 # runs at every control tick or recorded state.
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pipeline.spatial import mat_yaw
+from pipeline.spatial import mat_yaw, mj_id
 
 
 @dataclass
@@ -45,7 +45,7 @@ def plans_from_skills(doc: dict) -> dict[str, SkillPlan]:
 
 
 def object_pose(model, data, name: str) -> tuple[np.ndarray, np.ndarray]:
-    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+    body = mj_id(model, "body", name)
     return data.xpos[body].copy(), data.xmat[body].reshape(3, 3).copy()
 
 

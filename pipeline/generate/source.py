@@ -15,7 +15,7 @@ import numpy as np
 from pipeline.artifacts.episode import Stream
 from pipeline.generate.adapt import SkillPlan
 from pipeline.sim.env import SimEnv
-from pipeline.spatial import mat_yaw, quat_yaw, site_side
+from pipeline.spatial import mat_yaw, mj_id, quat_yaw, site_side
 
 # A transfer walk (the source walked holding an object) is capped at the source walk's own
 # command magnitudes, but at least this share of the facade's caps in each component, so that
@@ -66,7 +66,7 @@ class SourceReplay:
             return plan
         m = self.env.model
         d = mujoco.MjData(m)  # a scratch state: the trial's own is left alone
-        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, plan.object)
+        body = mj_id(m, "body", plan.object)
         d.qpos[:] = src.data[plan.frames[0]]
         mujoco.mj_kinematics(m, d)
         p_o, r_o = d.xpos[body].copy(), d.xmat[body].reshape(3, 3).copy()
@@ -126,7 +126,7 @@ class SourceReplay:
         m = self.env.model
         d = mujoco.MjData(m)  # a scratch state: the trial's own is left alone
         sites = self.env.scene.robot.palm_site_ids
-        body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, plan.object)
+        body = mj_id(m, "body", plan.object)
         palms = {ee: [] for ee in plan.end_effectors}
         rot0 = None
         for f in [plan.frames[0], *range(end, len(src.t))]:

@@ -21,6 +21,7 @@ from pipeline.artifacts.errors import ArtifactError
 from pipeline.hoi import rotation as rot
 from pipeline.hoi.geometry import ObjectShape
 from pipeline.hoi.representation import HoiSequence
+from pipeline.spatial import mj_id
 from pipeline.task.schema import TaskConfig
 
 QPOS = "/state/qpos"
@@ -54,12 +55,10 @@ class HoiBodies:
     @classmethod
     def from_scene(cls, scene, object_body: str) -> HoiBodies:
         """Palms from the robot's palm sites; ankle, heel and toe points from the box soles."""
-        import mujoco
-
         m, robot = scene.model, scene.robot_cfg
         kps: dict[str, Keypoint] = {}
         for side, site in robot.hands.palm_sites.items():
-            sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site)
+            sid = mj_id(m, "site", site, where="conf/robot: hands.palm_sites")
             kps[f"{side}_hand"] = Keypoint(m.body(m.site_bodyid[sid]).name, tuple(m.site_pos[sid]))
         sx, _, sz = (np.asarray(robot.feet.sole_size) / 2.0).tolist()
         ox, oy, oz = robot.feet.sole_offset

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from pipeline.hoi.kinematics import Kinematics
+from pipeline.spatial import mj_id
 
 SIDES = ("left", "right")
 LEG_JOINTS = ("hip_pitch", "hip_roll", "hip_yaw", "knee", "ankle_pitch", "ankle_roll")
@@ -50,13 +51,8 @@ class LegIK:
     def __init__(self, kin: Kinematics, iterations: int, damping: float):
         self.kin, self.iterations, self.damping = kin, iterations, damping
         m = kin.env.model
-        self.body = {s: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{s}_ankle_roll_link") for s in SIDES}
-        self.joints = {}
-        for s in SIDES:
-            ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{s}_{j}_joint") for j in LEG_JOINTS]
-            if min([*ids, self.body[s]]) < 0:
-                raise ValueError(f"foot lock: the robot has no {s} ankle_roll_link or {s} leg hinges {LEG_JOINTS}")
-            self.joints[s] = ids
+        self.body = {s: mj_id(m, "body", f"{s}_ankle_roll_link", where="foot lock") for s in SIDES}
+        self.joints = {s: [mj_id(m, "joint", f"{s}_{j}_joint", where="foot lock") for j in LEG_JOINTS] for s in SIDES}
         self._jacp, self._jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
 
     def fk(self, q: np.ndarray, side: str) -> tuple[np.ndarray, np.ndarray]:

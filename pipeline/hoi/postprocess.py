@@ -16,7 +16,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import mujoco
 import numpy as np
 
 from pipeline.hoi import rotation as rot
@@ -25,6 +24,7 @@ from pipeline.hoi.episode_io import HoiBodies
 from pipeline.hoi.footlock import LegIK, lock_feet
 from pipeline.hoi.kinematics import Kinematics
 from pipeline.hoi.representation import HoiSequence
+from pipeline.spatial import mj_id
 
 
 def object_at_rest(keys: HoiSequence, threshold: float) -> HoiSequence:
@@ -47,7 +47,7 @@ class KeyPostprocess:
         self.kin, self.bodies, self.cfg = kin, bodies, cfg
         self.ik = LegIK(kin, cfg.ik_iterations, cfg.ik_damping) if cfg.foot_lock else None
         m = kin.env.model
-        self._kp_body = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, k.body) for n, k in bodies.keypoints.items()}
+        self._kp_body = {n: mj_id(m, "body", k.body) for n, k in bodies.keypoints.items()}
 
     def __call__(self, keys: HoiSequence, fixed: int = 1) -> HoiSequence:
         """``keys`` post-processed; its first ``fixed`` keys (the given initial state) are kept."""

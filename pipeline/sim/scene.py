@@ -15,6 +15,7 @@ from pipeline.robot.model import model_files_hash
 from pipeline.sim.config import SimConfig
 from pipeline.sim.robot_spec import hinge_joints, load_robot_spec
 from pipeline.sim.task_spec import add_entities, add_floor
+from pipeline.spatial import mj_id
 from pipeline.task.schema import TaskConfig
 
 INTEGRATORS = {
@@ -102,27 +103,22 @@ def _is_task_joint(name: str, task: TaskConfig) -> bool:
     return any(b.joint is not None and b.joint.name == name for e in [*task.fixtures, *task.objects] for b in e.bodies)
 
 
-def _id(model, kind, name: str) -> int:
-    i = mujoco.mj_name2id(model, kind, name)
-    if i < 0:
-        raise ConfigError(f"conf/robot: '{name}' not found in the robot model")
-    return i
+def _id(model, kind: str, name: str) -> int:
+    return mj_id(model, kind, name, where="conf/robot")
 
 
 def _index_robot(model, robot: RobotConfig, joint_names: list[str]) -> RobotIndex:
-    jids = [_id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in joint_names]
-    base = _id(model, mujoco.mjtObj.mjOBJ_BODY, "pelvis")
+    jids = [_id(model, "joint", n) for n in joint_names]
+    base = _id(model, "body", "pelvis")
     free = model.body_jntadr[base]
     bodies = [b for b in range(model.nbody) if _is_descendant(model, b, base)]
     return RobotIndex(
         joint_names=joint_names,
         qpos_adr=np.array([model.jnt_qposadr[j] for j in jids]),
         dof_adr=np.array([model.jnt_dofadr[j] for j in jids]),
-        motor_ids=np.array([_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in joint_names]),
-        adhesion_ids={
-            side: _id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{side}_adhesion") for side in robot.hands.adhesion_bodies
-        },
-        palm_site_ids={side: _id(model, mujoco.mjtObj.mjOBJ_SITE, s) for side, s in robot.hands.palm_sites.items()},
+        motor_ids=np.array([_id(model, "actuator", n) for n in joint_names]),
+        adhesion_ids={side: _id(model, "actuator", f"{side}_adhesion") for side in robot.hands.adhesion_bodies},
+        palm_site_ids={side: _id(model, "site", s) for side, s in robot.hands.palm_sites.items()},
         body_ids=np.array(bodies),
         base_body=base,
         base_qpos_adr=int(model.jnt_qposadr[free]),
@@ -142,7 +138,7 @@ def _is_descendant(model, body: int, root: int) -> bool:
 def _index_entities(model, task: TaskConfig) -> dict[str, EntityIndex]:
     out = {}
     for entity in [*task.fixtures, *task.objects]:
-        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, entity.name)
+        bid = mj_id(model, "body", entity.name)
         jnt = model.body_jntadr[bid]
         is_free = jnt >= 0 and model.jnt_type[jnt] == mujoco.mjtJoint.mjJNT_FREE
         out[entity.name] = EntityIndex(

@@ -13,8 +13,7 @@ from pipeline.artifacts.episode import Episode
 from pipeline.artifacts.errors import ArtifactError
 from pipeline.sim.layout import PlanarPose, apply_entity_pose
 from pipeline.sim.recorder import QPOS
-
-KIND = mujoco.mjtObj
+from pipeline.spatial import mj_id
 
 
 @dataclass
@@ -50,7 +49,7 @@ def subtree_geoms(model, root: int) -> list[int]:
 def hand_geoms(model, palm_site: str) -> list[int]:
     """Collision geoms of the hand a palm site belongs to: its body and that body's parent
     (contacts land on the wrist-pitch link as well as the wrist-yaw link)."""
-    body = model.site_bodyid[mujoco.mj_name2id(model, KIND.mjOBJ_SITE, palm_site)]
+    body = model.site_bodyid[mj_id(model, "site", palm_site)]
     bodies = {body, model.body_parentid[body]}
     return [g for g in range(model.ngeom) if model.geom_contype[g] and model.geom_bodyid[g] in bodies]
 
@@ -86,8 +85,8 @@ def build_timeline(
         apply_entity_pose(scene, data.qpos, name, PlanarPose(np.asarray(pose["pos"]), float(pose["yaw"])))
     n = len(stream.t)
     base = scene.robot.base_body
-    sites = {e: mujoco.mj_name2id(model, KIND.mjOBJ_SITE, e) for e in ees}
-    bodies = {o: mujoco.mj_name2id(model, KIND.mjOBJ_BODY, o) for o in [*objects, *fixtures]}
+    sites = {e: mj_id(model, "site", e) for e in ees}
+    bodies = {o: mj_id(model, "body", o) for o in [*objects, *fixtures]}
     hands = {e: hand_geoms(model, e) for e in ees}
     geoms = {o: subtree_geoms(model, bodies[o]) for o in [*objects, *fixtures]}
     tl = Timeline(

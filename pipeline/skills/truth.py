@@ -20,6 +20,7 @@ from pipeline.sim.layout import PlanarPose, apply_entity_pose
 from pipeline.sim.recorder import QPOS, QVEL
 from pipeline.skills.annotate import intervals
 from pipeline.skills.timeline import hand_geoms, subtree_geoms
+from pipeline.spatial import mj_id
 
 
 def true_events(episode: Episode, scene, speed_threshold: float) -> dict:
@@ -31,7 +32,7 @@ def true_events(episode: Episode, scene, speed_threshold: float) -> dict:
     home = (m.body_pos.copy(), m.body_quat.copy())
 
     def geoms(name: str) -> set[int]:
-        return set(subtree_geoms(m, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)))
+        return set(subtree_geoms(m, mj_id(m, "body", name)))
 
     ees = sorted({e for s in task.skills for e in s.end_effectors})
     # Skill references may be fixture parts (a button): they count as objects here.
@@ -44,7 +45,7 @@ def true_events(episode: Episode, scene, speed_threshold: float) -> dict:
         for f in task.fixtures:
             if f.name != o:
                 pairs[f"{o}|{f.name}"] = (geoms(o), geoms(f.name))
-    bodies = {o: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, o) for o in objects}
+    bodies = {o: mj_id(m, "body", o) for o in objects}
     flags = {k: np.zeros(len(qpos), bool) for k in pairs}
     moving = {o: np.zeros(len(qpos), bool) for o in objects}
     vel = np.zeros(6)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import mujoco
 import numpy as np
 
 from pipeline.artifacts.mcap_episode import EpisodeWriter
@@ -22,7 +21,7 @@ from pipeline.control.ik.solver import PalmTarget
 from pipeline.errors import ConfigError
 from pipeline.sim.env import SimEnv
 from pipeline.sim.recorder import RateRecorder, episode_meta
-from pipeline.spatial import euler_deg_mat, quat_yaw, rotate_z, site_side, yaw_mat
+from pipeline.spatial import euler_deg_mat, mj_id, quat_yaw, rotate_z, site_side, yaw_mat
 from pipeline.task.demo import DemoStep
 from pipeline.task.success import SuccessEvaluator
 
@@ -53,7 +52,7 @@ def check_steps(steps: list[DemoStep], where: str, entities: set[str]) -> None:
 
 def _object_frame(env: SimEnv, name: str) -> tuple[np.ndarray, float]:
     """Position and yaw of an entity or a fixture's moving part (e.g. a button)."""
-    body = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_BODY, name)
+    body = mj_id(env.model, "body", name)
     return env.data.xpos[body].copy(), quat_yaw(env.data.xquat[body])
 
 

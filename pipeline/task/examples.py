@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from pipeline.errors import ConfigError
-from pipeline.spatial import euler_deg_quat, yaw_quat
+from pipeline.spatial import euler_deg_quat, mj_id, yaw_quat
 from pipeline.task.schema import ExamplePose, TaskExample
 
 
@@ -36,10 +36,7 @@ def apply_example(env, example: TaskExample) -> None:
             raise ConfigError(f"{where}: unknown robot joint '{name}'")
         d.qpos[r.qpos_adr[r.joint_names.index(name)]] = value
     for name, value in example.joints.items():
-        jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
-        if jid < 0:
-            raise ConfigError(f"{where}: unknown task joint '{name}'")
-        d.qpos[m.jnt_qposadr[jid]] = value
+        d.qpos[m.jnt_qposadr[mj_id(m, "joint", name, where=f"{where}: joints")]] = value
     d.qvel[:] = 0.0
     for name, pose in example.objects.items():
         ent = scene.entities.get(name)
@@ -58,10 +55,7 @@ def _position(m, d, pose: ExamplePose, where: str) -> np.ndarray:
     pos = np.asarray(pose.pos, dtype=float)
     if pose.relative_to is None:
         return pos
-    sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, pose.relative_to)
-    if sid < 0:
-        raise ConfigError(f"{where}: relative_to: unknown site '{pose.relative_to}'")
-    return d.site_xpos[sid] + pos
+    return d.site_xpos[mj_id(m, "site", pose.relative_to, where=f"{where}: relative_to")] + pos
 
 
 def _orientation(pose: ExamplePose) -> np.ndarray:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pipeline.spatial import pair_mask
+from pipeline.spatial import mj_id, pair_mask
 from pipeline.task import predicates as P
 
 KIND = mujoco.mjtObj
@@ -29,12 +29,12 @@ class _Names:
         self.palm_sites = list(palm_sites.values())
         self.hand_bodies = hand_bodies
 
-    def body(self, name: str) -> int:
-        return mujoco.mj_name2id(self.m, KIND.mjOBJ_BODY, name)
+    def body(self, name: str, optional: bool = False) -> int:
+        return mj_id(self.m, "body", name, optional=optional)
 
     def point(self, name: str):
         """A site's or body's world position, as a getter on data."""
-        sid = mujoco.mj_name2id(self.m, KIND.mjOBJ_SITE, name)
+        sid = mj_id(self.m, "site", name, optional=True)
         if sid >= 0:
             return lambda d: d.site_xpos[sid]
         bid = self.body(name)
@@ -47,11 +47,11 @@ class _Names:
         if name == "robot":
             bodies = self.robot_bodies
         elif name == "floor":
-            return np.array([mujoco.mj_name2id(m, KIND.mjOBJ_GEOM, "floor")])
-        elif (root := self.body(name)) >= 0:
+            return np.array([mj_id(m, "geom", "floor")])
+        elif (root := self.body(name, optional=True)) >= 0:
             bodies = {b for b in range(m.nbody) if _under(m, b, root)}
         else:
-            return np.array([mujoco.mj_name2id(m, KIND.mjOBJ_GEOM, name)])
+            return np.array([mj_id(m, "geom", name)])
         return np.array([g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies], dtype=int)
 
 
@@ -121,7 +121,7 @@ def _compile(node: P.Node, names: _Names):
             return lambda d, i: min(dists(d)) <= t.max_dist
         return lambda d, i: min(dists(d)) > t.min_dist
     if isinstance(t, P.Joint):
-        adr = m.jnt_qposadr[mujoco.mj_name2id(m, KIND.mjOBJ_JOINT, t.name)]
+        adr = m.jnt_qposadr[mj_id(m, "joint", t.name)]
         return lambda d, i: _in_range(d.qpos[adr], t.min, t.max)
     if isinstance(t, P.PlanarDistance):
         pa, pb = names.point(t.a), names.point(t.b)
@@ -156,9 +156,7 @@ class SuccessEvaluator:
     def __init__(self, scene):
         task = scene.task
         node = P.check_task(task, f"tasks/{task.name}.yaml")
-        hands = [
-            mujoco.mj_name2id(scene.model, KIND.mjOBJ_BODY, b) for b in scene.robot_cfg.hands.adhesion_bodies.values()
-        ]
+        hands = [mj_id(scene.model, "body", b) for b in scene.robot_cfg.hands.adhesion_bodies.values()]
         names = _Names(scene.model, scene.robot.body_ids, scene.robot.palm_site_ids, hands)
         self._fn = _compile(node, names)
         self.hold_s = task.success.hold_s
@@ -191,7 +189,7 @@ def dropped_object(env) -> str | None:
     """The first task object that started off the floor and now lies on it (below 8 cm, or
     touching the floor, as a drill on its side does at 11 cm), or None."""
     m, d = env.model, env.data
-    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    floor = mj_id(m, "geom", "floor")
     for obj in env.scene.task.objects:
         entity = env.scene.entities[obj.name]
         body = entity.body_id

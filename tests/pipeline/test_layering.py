@@ -12,8 +12,9 @@ from pipeline.paths import PROJECT_ROOT
 # Lowest first. A unit is a package under pipeline/ or a top-level module of it, or a module
 # placed below its package (``config.record``).
 LAYERS: list[set[str]] = [
+    {"pipeline", "errors"},  # the package and its error type
     # plain helpers (config.record: a config as plain containers, imports nothing of ours)
-    {"pipeline", "errors", "paths", "checks", "spatial", "native_logs", "config.record"},
+    {"paths", "checks", "spatial", "native_logs", "config.record"},
     {"robot", "task", "artifacts", "metrics"},  # the robot, the task as data, file formats
     {"sim"},  # scenes and the simulated environment
     {"dataset"},  # recorded episodes rendered into datasets (the render config, the writer)

@@ -31,6 +31,7 @@ from pipeline.control.collision.path import PathResult, first_collision, interpo
 from pipeline.control.collision.result import CollisionResult
 from pipeline.control.collision.selfcheck import SelfPairs
 from pipeline.control.collision.worldcheck import WorldCheck
+from pipeline.spatial import mj_id
 
 CHUNK = 4096  # configurations per block (bounds the (B, spheres, 3) temporaries)
 SMALL_BATCH = 8  # at most this many configurations: sphere centres in one einsum (see sphere_centres)
@@ -161,10 +162,7 @@ class CollisionChecker:
             self.shrinkage[np.ix_(self._rows(body), targets)] = amount
 
     def _body_id(self, name: str) -> int:
-        b = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
-        if b < 0:
-            raise KeyError(f"collision: no body '{name}'")
-        return b
+        return mj_id(self.model, "body", name, where="collision")
 
     def _rows(self, robot_body: str) -> np.ndarray:
         rows = np.flatnonzero(self.spheres.robot.body == self._body_id(robot_body))

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 from pipeline.control.facade.config import FacadeConfig
-from pipeline.spatial import id_mask
+from pipeline.spatial import id_mask, mj_id
 
 
 class ContactRule:
@@ -24,8 +24,9 @@ class ContactRule:
     def __init__(self, scene, cfg: FacadeConfig):
         m = scene.model
         self.model = m
-        self.touch_ok = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in cfg.contact_bodies}
-        self.carry_ok = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in cfg.carry_contact_bodies}
+        where = "conf/control/facade"
+        self.touch_ok = {mj_id(m, "body", b, where=f"{where}: contact_bodies") for b in cfg.contact_bodies}
+        self.carry_ok = {mj_id(m, "body", b, where=f"{where}: carry_contact_bodies") for b in cfg.carry_contact_bodies}
         self.entity_bodies = {b for e in scene.entities.values() for b in e.subtree_body_ids}
         self.object_bodies = {
             b for e in scene.entities.values() if e.free_qpos_adr is not None for b in e.subtree_body_ids

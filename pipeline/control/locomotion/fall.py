@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 
 from pipeline.control.locomotion.config import FallConfig
-from pipeline.errors import ConfigError
 from pipeline.sim.scene import Scene
+from pipeline.spatial import mj_id
 
 FLOOR_GEOM = "floor"
 
@@ -24,15 +23,10 @@ class FallDetector:
         model, robot = scene.model, scene.robot
         self.min_pelvis_height = cfg.min_pelvis_height
         self.base_z = robot.base_qpos_adr + 2
-        self.floor = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, FLOOR_GEOM)
-        if self.floor < 0:
-            raise ConfigError(f"the scene has no geom named '{FLOOR_GEOM}'")
+        self.floor = mj_id(model, "geom", FLOOR_GEOM)
         allowed = set()
         for name in cfg.foot_bodies:
-            bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
-            if bid < 0:
-                raise ConfigError(f"conf/control/locomotion: fall.foot_bodies: no body '{name}'")
-            allowed.add(bid)
+            allowed.add(mj_id(model, "body", name, where="conf/control/locomotion: fall.foot_bodies"))
         robot_bodies = set(robot.body_ids.tolist()) - allowed
         # geoms whose contact with the floor is a fall
         self._forbidden = np.zeros(model.ngeom, dtype=bool)

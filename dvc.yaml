@@ -269,7 +269,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
-      - pipeline/skills/config.py
+      - pipeline/skills
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task

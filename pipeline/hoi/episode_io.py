@@ -21,12 +21,11 @@ from pipeline.artifacts.errors import ArtifactError
 from pipeline.hoi import rotation as rot
 from pipeline.hoi.geometry import ObjectShape
 from pipeline.hoi.representation import HoiSequence
+from pipeline.metrics.hoi import FEET, HANDS  # the keypoint names the metrics read
 from pipeline.spatial import mj_id
 from pipeline.task.schema import TaskConfig
 
 QPOS = "/state/qpos"
-HANDS = ("left_hand", "right_hand")
-FEET = {"left_foot": ("left_heel", "left_toe"), "right_foot": ("right_heel", "right_toe")}
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,6 @@
-"""Evaluation of generated HOI motion against ground truth (metrics from
-:mod:`pipeline.metrics`), and the two baselines of issue 6: nearest-neighbour retrieval by the
+"""Evaluation of generated HOI motion against ground truth (the HOI metrics of
+:mod:`pipeline.metrics.hoi`, on ``HoiSequence`` motions through :func:`motion_of`, on MuJoCo
+states of a scene through :func:`scene_probe`), and the two baselines of issue 6: nearest-neighbour retrieval by the
 conditioning (initial state, waypoints, target) re-anchored at the query's initial pelvis
 frame (the retrieval itself in :mod:`pipeline.hoi.retrieval`, shared with the generator's
 retrieval-initialised sampling), and the mean time-normalised trajectory in the canonical
@@ -12,13 +13,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from pipeline.hoi import rotation as rot
-from pipeline.hoi.episode_io import FEET, HANDS
+from pipeline.hoi.episode_io import HANDS, HoiBodies
 from pipeline.hoi.geometry import ObjectShape
 from pipeline.hoi.interpolation import interpolate
 from pipeline.hoi.kinematics import Kinematics
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical, to_global
 from pipeline.hoi.retrieval import conditioning, nearest_index, normalised
-from pipeline.metrics import conditions, contacts, motion, physical
+from pipeline.metrics import conditions, motion
+from pipeline.metrics import hoi as hoi_metrics
+from pipeline.skills.timeline import hand_geoms, subtree_geoms
+from pipeline.spatial import mj_id
 
 
 @dataclass
@@ -41,43 +45,70 @@ def _hand_sdf(seq: HoiSequence, shape: ObjectShape) -> np.ndarray:
     return out
 
 
+def thresholds(setup: EvalSetup) -> hoi_metrics.Thresholds:
+    return hoi_metrics.Thresholds(setup.hand_contact_m, setup.ankle_height_m, setup.toe_height_m, setup.penetration_m)
+
+
+def motion_of(seq: HoiSequence, setup: EvalSetup, bodies: bool = True, labels: bool = False) -> hoi_metrics.Motion:
+    """``seq`` as a :class:`pipeline.metrics.hoi.Motion`: its keypoints, the object SDF's palm
+    distances, the robot's bodies by forward kinematics (``bodies``) and its own contact
+    labels (``labels``: the hand channels of ``seq.contacts`` over 0.5)."""
+    return hoi_metrics.Motion(
+        t=seq.t,
+        keypoints={k: seq.keypoint(k) for k in seq.keypoint_names},
+        obj_pos=seq.obj_pos,
+        obj_rot=rot.sixd_to_matrix(seq.obj_rot),
+        hand_dist=_hand_sdf(seq, setup.shape),
+        bodies=setup.kin.robot_body_positions(seq) if bodies else None,
+        contacts=seq.contacts[:, : len(HANDS)] > 0.5 if labels else None,
+    )
+
+
+def scene_probe(kin: Kinematics, bodies: HoiBodies, cap: float = 0.3) -> hoi_metrics.MotionProbe:
+    """A :class:`pipeline.metrics.hoi.MotionProbe` of ``kin``'s scene (its layout applied):
+    the keypoints of ``bodies``, the hands' collision geoms (the palm site's body and its
+    parent, as annotation reads them) against the object's (its subtree's)."""
+    scene, m = kin.scene, kin.env.model
+    palm_sites = scene.robot_cfg.hands.palm_sites
+    obj = mj_id(m, "body", bodies.object_body)
+    return hoi_metrics.MotionProbe(
+        m,
+        {k: (mj_id(m, "body", p.body), p.offset) for k, p in bodies.keypoints.items()},
+        kin.robot_bodies,
+        obj,
+        {f"{side}_hand": hand_geoms(m, site) for side, site in palm_sites.items()},
+        subtree_geoms(m, obj),
+        cap,
+    )
+
+
 def physical_metrics(seq: HoiSequence, setup: EvalSetup) -> dict[str, float]:
     """Foot sliding, foot height and hand penetration of one motion."""
-    feet = {f"{side}_{part}": seq.keypoint(f"{side}_{part}") for side in ("left", "right") for part in ("ankle", "toe")}
-    heights = {k: setup.ankle_height_m if "ankle" in k else setup.toe_height_m for k in feet}
-    lowest = np.min([seq.keypoint(p)[:, 2] for pts in FEET.values() for p in pts], axis=0)
-    pen = physical.penetration(_hand_sdf(seq, setup.shape), setup.penetration_m)
-    return {
-        "foot_sliding": physical.foot_sliding(feet, heights),
-        "foot_height_mm": physical.foot_height(lowest),
-        "penetration_mm": pen["mean_depth_mm"],
-        "penetration_frames": pen["frames_over"],
-    }
+    return hoi_metrics.physical_metrics(motion_of(seq, setup, bodies=False), thresholds(setup))
 
 
 def evaluate_motion(
     pred: HoiSequence, gt: HoiSequence, waypoint_t: np.ndarray, waypoint_xy: np.ndarray, setup: EvalSetup
 ) -> dict[str, float]:
     """Metrics of ``pred`` against the dense ground truth ``gt`` (``pred`` is resampled onto
-    ``gt``'s frames after mapping its span onto ``gt``'s: time-aligned)."""
+    ``gt``'s frames after mapping its span onto ``gt``'s: time-aligned): the condition errors,
+    the root's errors and :func:`pipeline.metrics.hoi.hoi_metrics` against ``gt``'s labels."""
     al = interpolate(pred, motion.time_aligned(pred.t, gt.t))
     idx = np.clip(np.searchsorted(gt.t, waypoint_t - 1e-9), 0, len(gt) - 1)
-    prf = contacts.contact_prf(_hand_sdf(al, setup.shape) < setup.hand_contact_m, gt.contacts[:, : len(HANDS)] > 0.5)
-    body_pred, body_gt = setup.kin.robot_body_positions(al), setup.kin.robot_body_positions(gt)
+    th = thresholds(setup)
+    p, g = motion_of(al, setup), motion_of(gt, setup, labels=True)
+    hoi = hoi_metrics.compare(p, g, th)
     m6 = rot.sixd_to_matrix
     out = {
         "waypoint_xy_error_m": conditions.waypoint_xy_error(al.obj_pos[idx, :2], waypoint_xy),
         "final_target_error_m": conditions.final_target_error(pred.obj_pos[-1], gt.obj_pos[-1]),
-        "contact_precision": prf["precision"],
-        "contact_recall": prf["recall"],
-        "contact_f1": prf["f1"],
-        "mpjpe_mm": motion.mpjpe_mm(body_pred, body_gt),
+        **{k: hoi[k] for k in ("contact_precision", "contact_recall", "contact_f1", "mpjpe_mm")},
         "root_pos_error_m": motion.position_error(al.root_pos, gt.root_pos),
         "root_rot_error_rad": motion.orientation_error(m6(al.root_rot), m6(gt.root_rot)),
-        "obj_pos_error_m": motion.position_error(al.obj_pos, gt.obj_pos),
-        "obj_rot_error_rad": motion.orientation_error(m6(al.obj_rot), m6(gt.obj_rot)),
+        "obj_pos_error_m": hoi["obj_pos_error_m"],
+        "obj_rot_error_rad": hoi["obj_rot_error_rad"],
     }
-    return {**out, **physical_metrics(al, setup)}
+    return {**out, **hoi_metrics.physical_metrics(p, th)}
 
 
 def _retime(seq: HoiSequence, t: np.ndarray) -> HoiSequence:

@@ -44,6 +44,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/runner.py
       - stages/scene_check.py
       - assets/g1
@@ -92,6 +94,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/render_dataset.py
       - stages/runner.py
       - assets/g1
@@ -134,6 +138,8 @@ stages:
       - pipeline/sources
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/runner.py
       - stages/source_demo.py
       - assets/g1
@@ -176,6 +182,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/annotate_skills.py
       - stages/runner.py
       - assets/g1
@@ -216,6 +224,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/generate_demos.py
       - stages/runner.py
       - assets/g1
@@ -273,6 +283,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/runner.py
       - stages/train_dit.py
       - assets/g1
@@ -299,6 +311,62 @@ stages:
           x: step
           y: loss
           title: train_dit training loss (x0 L1, normalized)
+  train_tracker:
+    # Contact-aware whole-body tracker of the task's reference clips (docs/tracker.md):
+    # distillation of the recorded whole-body controller, then PPO in MuJoCo physics. The
+    # extra evaluation sets (train_tracker.references.extra_sets: the DiT's samples) are read
+    # when present, no DVC dependency.
+    cmd: python -m stages.train_tracker --params params.yaml
+    deps:
+      - pipeline/__init__.py
+      - pipeline/artifacts
+      - pipeline/checks.py
+      - pipeline/config
+      - pipeline/control
+      - pipeline/dataset/config.py
+      - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/native_logs.py
+      - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/sources/config.py
+      - pipeline/spatial.py
+      - pipeline/task
+      - pipeline/tracker
+      - stages/runner.py
+      - stages/train_tracker.py
+      - artifacts/${task.name}/${train_tracker.references.source_stage}/episodes
+    params:
+      - artifacts_root
+      - seed
+      - task.name
+      - task_digest
+      - robot
+      - sim
+      - train_tracker
+    outs:
+      # A run with more iterations resumes from the checkpoint when the rest matches.
+      - artifacts/${task.name}/train_tracker/checkpoint.pt:
+          persist: true
+      - artifacts/${task.name}/train_tracker/episodes
+    metrics:
+      - artifacts/${task.name}/train_tracker/metrics.json:
+          cache: false
+    plots:
+      - artifacts/${task.name}/train_tracker/dvclive/plots/metrics/ppo/reward.tsv:
+          cache: false
+          persist: true
+          x: step
+          y: reward
+          title: train_tracker mean reward per policy step (1 = perfect tracking)
   train_policy:
     # One visuomotor policy (train_policy.policy: flow | groot | act | diffusion) on the task's
     # LeRobot dataset, in LeRobot's format (docs/policy.md). Another choice is another output
@@ -327,6 +395,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/runner.py
       - stages/train_policy.py
       - artifacts/${task.name}/${train_policy.source_stage}/lerobot
@@ -379,6 +449,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/evaluate.py
       - stages/runner.py
       - assets/g1
@@ -432,6 +504,8 @@ stages:
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
       - stages/report.py
       - stages/runner.py
       - artifacts/${task.name}/generate_demos/stats.json

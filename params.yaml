@@ -867,6 +867,118 @@ train_policy:
       noise_scheduler_type: DDIM
       num_train_timesteps: 100
       num_inference_steps: 10
+train_tracker:
+  references:
+    source_stage: generate_demos
+    max_clips: 0
+    holdout_every: 3
+    extra_sets:
+      dit: artifacts/box_lift/train_dit/eval/box_lift/samples
+    hand_contact_m: 0.05
+    foot_contact_m: 0.02
+    anchor_body: pelvis
+    tracked_bodies:
+    - pelvis
+    - torso_link
+    - left_hip_roll_link
+    - right_hip_roll_link
+    - left_knee_link
+    - right_knee_link
+    - left_ankle_roll_link
+    - right_ankle_roll_link
+    - left_shoulder_roll_link
+    - right_shoulder_roll_link
+    - left_elbow_link
+    - right_elbow_link
+    - left_wrist_yaw_link
+    - right_wrist_yaw_link
+  contact_guidance: true
+  num_envs: 16
+  policy_hz: 50
+  episode_s: 5.0
+  action_scale: 0.25
+  num_threads: 1
+  resume: true
+  obs:
+    future_steps:
+    - 1
+    - 2
+    - 5
+    - 10
+    bps_points: 64
+    bps_radius: 0.6
+    bps_seed: 0
+    joint_vel_scale: 0.05
+  reward:
+    anchor_pos:
+      weight: 0.5
+      sigma: 0.3
+    anchor_ori:
+      weight: 0.5
+      sigma: 0.4
+    body_pos:
+      weight: 1.0
+      sigma: 0.3
+    body_ori:
+      weight: 1.0
+      sigma: 0.4
+    joint_vel:
+      weight: 0.5
+      sigma: 3.0
+    object_pos:
+      weight: 1.0
+      sigma: 0.3
+    object_ori:
+      weight: 0.5
+      sigma: 0.4
+    contact: 0.5
+    action_rate: 0.002
+    joint_limit: 1.0
+  termination:
+    enabled: true
+    object_pos_m: 0.25
+    hand_contact_frames: 10
+    anchor_height_m: 0.25
+    anchor_ori: 0.8
+    end_effector_height_m: 0.25
+  sampler:
+    bin_s: 1.0
+    uniform: 0.3
+    decay: 0.9
+  model:
+    actor_hidden:
+    - 512
+    - 256
+    - 128
+    critic_hidden:
+    - 512
+    - 256
+    - 128
+    init_std: 0.1
+  distill:
+    epochs: 30
+    batch_size: 512
+    lr: 0.001
+  ppo:
+    iterations: 300
+    steps_per_env: 24
+    epochs: 5
+    minibatches: 4
+    lr: 0.0001
+    desired_kl: 0.01
+    gamma: 0.99
+    lam: 0.95
+    clip: 0.2
+    value_coef: 1.0
+    entropy_coef: 0.0
+    max_grad_norm: 1.0
+    critic_warmup: 10
+    bc_coef: 1.0
+    checkpoint_every: 10
+  eval:
+    clips: 0
+    max_s: 30.0
+    write_episodes: 3
 evaluate:
   policy: replay
   checkpoint: null

@@ -12,6 +12,7 @@ defaults:
   - generate_demos: default
   - train_dit: default
   - train_policy: default
+  - train_tracker: default
   - evaluate: default
   - report: default
   - profile: default  # last, so a profile overrides any stage's settings

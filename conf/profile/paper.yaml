@@ -23,3 +23,12 @@ generate_demos:
     cameras: [ego, third_person]
     image_height: 256
     image_width: 256
+train_tracker:
+  # The paper's setting is GPU-batched physics (MuJoCo Warp, 4096 envs, ~30k PPO iterations:
+  # 0.3-3 G samples); this environment is CPU MuJoCo (pipeline/tracker/env.py), so this profile
+  # scales what the CPU env runs: more envs and iterations, the mjlab PPO learning rate.
+  num_envs: 64
+  episode_s: 10.0
+  distill: {epochs: 100}
+  ppo: {iterations: 30000, lr: 1.0e-3, checkpoint_every: 100}
+  eval: {write_episodes: 10}

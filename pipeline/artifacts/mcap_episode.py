@@ -765,3 +765,29 @@ def read_episode(path: str | os.PathLike[str], images: bool = True) -> ep.Episod
             )
         except ValueError as e:
             raise ArtifactError(p, f"inconsistent episode data ({e})") from e
+
+
+def read_streams(path: str | os.PathLike[str], topics: list[str]) -> tuple[ep.EpisodeMeta, dict[str, ep.Stream]]:
+    """The metadata and only the numeric streams ``topics`` that the episode has (no /tf,
+    images or events: several times faster than :func:`read_episode` for state-only readers).
+
+    Raises:
+        ArtifactError: Missing, foreign, truncated or corrupt file, or unsupported version.
+    """
+    p = Path(path)
+    streams: dict[str, tuple[list[str], list[float], list[list[float]]]] = {}
+    with _open_mcap(p) as reader:
+        meta = _read_meta(p, reader)
+        for _schema, channel, message in reader.iter_messages(topics=list(topics), log_time_order=True):
+            if channel.metadata.get(KIND_KEY) != "stream":
+                continue
+            obj = orjson.loads(message.data)
+            if channel.topic not in streams:
+                streams[channel.topic] = (json.loads(channel.metadata["names"]), [], [])
+            streams[channel.topic][1].append(obj["t"])
+            streams[channel.topic][2].append(obj["data"])
+    try:
+        return meta, {k: ep.Stream(np.array(t), np.array(d, dtype=np.float64).reshape(len(t), -1), n)
+                      for k, (n, t, d) in streams.items()}  # fmt: skip
+    except ValueError as e:
+        raise ArtifactError(p, f"inconsistent episode data ({e})") from e

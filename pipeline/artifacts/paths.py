@@ -123,6 +123,31 @@ class TrainedPolicyPaths:
 
 
 @dataclass(frozen=True)
+class TrackerPaths:
+    """``artifacts/<task>/train_tracker/``: the tracker and its evaluation."""
+
+    root: Path
+
+    @property
+    def checkpoint(self) -> Path:
+        """Policy, optimizer, normalizer, sampler, RNG, envs and iteration (resume)."""
+        return self.root / "checkpoint.pt"
+
+    @property
+    def live(self) -> Path:
+        return self.root / "dvclive"
+
+    @property
+    def metrics(self) -> Path:
+        return self.root / "metrics.json"
+
+    @property
+    def episodes(self) -> Path:
+        """Tracked episodes (MCAP) with their reference as a second set of frames."""
+        return self.root / "episodes"
+
+
+@dataclass(frozen=True)
 class SourcePaths:
     root: Path
 
@@ -262,6 +287,10 @@ class ArtifactPaths:
     @property
     def train_policy(self) -> TrainPolicyPaths:
         return TrainPolicyPaths(self.task_root / "train_policy")
+
+    @property
+    def train_tracker(self) -> TrackerPaths:
+        return TrackerPaths(self.task_root / "train_tracker")
 
     @property
     def source(self) -> SourcePaths:

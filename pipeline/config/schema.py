@@ -22,6 +22,7 @@ from pipeline.sim.config import SimConfig
 from pipeline.skills.config import AnnotateSkillsConfig
 from pipeline.sources.config import SourceDemoConfig
 from pipeline.task.schema import TaskConfig
+from pipeline.tracker.config import TrainTrackerConfig
 
 
 @dataclass
@@ -44,5 +45,6 @@ class RootConfig:
     generate_demos: GenerateConfig = field(default_factory=GenerateConfig)
     train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)
     train_policy: TrainPolicyConfig = field(default_factory=TrainPolicyConfig)
+    train_tracker: TrainTrackerConfig = field(default_factory=TrainTrackerConfig)
     evaluate: EvaluateConfig = field(default_factory=EvaluateConfig)
     report: ReportConfig = field(default_factory=ReportConfig)

@@ -21,7 +21,9 @@ LAYERS: list[set[str]] = [
     {"control"},  # controllers on the simulation
     {"skills", "sources"},  # source demonstrations and their skill annotation
     {"hoi", "generate"},  # the generators: key-action DiT, MimicGen-style generation
-    {"policy"},  # policies trained on the generated datasets (their text encoders are hoi's)
+    # policies trained on the generated datasets (their text encoders are hoi's); the physics
+    # tracker of reference motions (the object's BPS code and shape are hoi's)
+    {"policy", "tracker"},
     {"evaluate"},  # closed-loop rollouts of any policy (generation's initial states, the controller)
     {"report"},  # tables and figures from every stage's metrics files
     {"config"},  # the root schema that gathers every package's config

@@ -337,6 +337,7 @@ stages:
       - pipeline/report/config.py
       - pipeline/robot
       - pipeline/sim
+      - pipeline/skills/config.py
       - pipeline/sources/config.py
       - pipeline/spatial.py
       - pipeline/task

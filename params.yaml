@@ -977,6 +977,7 @@ train_tracker:
     checkpoint_every: 10
   eval:
     clips: 0
+    train_clips: 10
     max_s: 30.0
     write_episodes: 3
 evaluate:

@@ -77,5 +77,6 @@ ppo:
   checkpoint_every: 10
 eval:
   clips: 0                      # per set (0: all)
+  train_clips: 10               # the training set's first 10 (fit check; held-out is the result)
   max_s: 30.0                   # each clip from its start, at most this long
   write_episodes: 3             # tracked MCAP episodes per set

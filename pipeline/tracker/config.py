@@ -109,6 +109,7 @@ class PpoConfig:
 @dataclass
 class EvalConfig:
     clips: int = at_least(0)  # clips per evaluation set (0: all)
+    train_clips: int = at_least(0)  # of the training set (0: all): a check of fit, not the result
     max_s: float = positive()  # each clip is tracked from its start for at most this long
     write_episodes: int = at_least(0)  # tracked episodes written as MCAP per set
 

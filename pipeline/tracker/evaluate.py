@@ -29,8 +29,9 @@ from pipeline.tracker.termination import any_termination, terminations
 def evaluate_set(ac: ActorCritic, lib: Library, clips: list[Clip], cfg: TrainTrackerConfig,
                  out_dir: Path | None = None, set_name: str = "", write: int = 0) -> dict:  # fmt: skip
     """Metrics of tracking ``clips``; the first ``write`` tracked episodes into ``out_dir``."""
-    if cfg.eval.clips:
-        clips = clips[: cfg.eval.clips]
+    limit = cfg.eval.train_clips if set_name == "train" else cfg.eval.clips
+    if limit:
+        clips = clips[:limit]
     if not clips:
         return {"clips": 0}
     rows, wall0, steps = [], time.perf_counter(), 0
@@ -40,7 +41,7 @@ def evaluate_set(ac: ActorCritic, lib: Library, clips: list[Clip], cfg: TrainTra
         env = TrackerEnv(lib.scene, lib.kin, chunk, cfg, len(chunk), 1.0 / lib.dt)
         for i in range(len(chunk)):
             env.place(i, i, 0)
-        limit = [min(len(c) - 1, round(cfg.eval.max_s / env.dt)) for c in chunk]
+        horizon = [min(len(c) - 1, round(cfg.eval.max_s / env.dt)) for c in chunk]
         alive = np.ones(len(chunk), dtype=bool)
         failed = np.zeros(len(chunk), dtype=bool)
         err_body = [[] for _ in chunk]
@@ -48,7 +49,7 @@ def evaluate_set(ac: ActorCritic, lib: Library, clips: list[Clip], cfg: TrainTra
         pairs = [[] for _ in chunk]
         qpos = [[env.datas[i].qpos.copy()] for i in range(len(chunk))]
         obj_end = np.zeros(len(chunk))
-        for _ in range(max(limit)):
+        for _ in range(max(horizon)):
             obs = observe(env, env.read(), cfg, lib.bps)
             with torch.no_grad():
                 act = ac.act_mean(torch.from_numpy(obs)).numpy().astype(np.float64)
@@ -67,7 +68,7 @@ def evaluate_set(ac: ActorCritic, lib: Library, clips: list[Clip], cfg: TrainTra
                 obj_end[i] = e
                 if fail[i]:
                     failed[i], alive[i] = True, False
-                elif env.steps[i] >= limit[i]:
+                elif env.steps[i] >= horizon[i]:
                     alive[i] = False
             if not alive.any():
                 break

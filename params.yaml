@@ -770,6 +770,7 @@ train_dit:
     init_strength: 0.3
     init_timing: matched
     retrieval_key_count_weight: 0.2
+    retrieval_align: true
   postprocess:
     object_rest: true
     foot_lock: true

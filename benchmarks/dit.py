@@ -53,7 +53,7 @@ from pipeline.hoi.interpolation import interpolate  # noqa: E402
 from pipeline.hoi.keyactions import extract_key_actions, reconstruct, report  # noqa: E402
 from pipeline.hoi.kinematics import Kinematics  # noqa: E402
 from pipeline.hoi.query import query_from_keys  # noqa: E402
-from pipeline.hoi.retrieval import retrieved_keys  # noqa: E402
+from pipeline.hoi.retrieval import sampling_init  # noqa: E402
 from pipeline.hoi.text import make_text_encoder  # noqa: E402
 from pipeline.hoi.training import train  # noqa: E402
 from pipeline.metrics.motion import mpjpe_mm, time_aligned  # noqa: E402
@@ -105,7 +105,7 @@ def _generate_paired(models: dict, tc, corpus, seed: int) -> tuple[dict, dict]:
                 q = query_from_keys(gt_keys, task, td.prompts[0], tc.window.waypoint_every)
                 t0, c0 = time.perf_counter(), time.process_time()
                 keys = train_keys[name]
-                init = retrieved_keys(keys, q, tc.sampling.retrieval_key_count_weight) if keys else None
+                init = sampling_init(keys, q, tc.sampling) if keys else None
                 _, dense = gen.generate_dense(q, tc.sampling, seed + j, tc.keyactions.contact_mode, init)
                 wall, cpu = time.perf_counter() - t0, time.process_time() - c0
                 motion = dense.t[-1] - dense.t[0]
@@ -167,7 +167,7 @@ def default_run(task: str, profile: str, src_root: Path, stage: str, run_root: P
         out = ArtifactPaths(root, task).train_dit
         summary = json.loads(out.metrics.read_text())
         per_task = json.loads(out.task_metrics(task).read_text())
-    rows = {m: {key: per_task[m][key] for _, key, _, _ in DIT_COLUMNS} for m in DIT_METHODS}
+    rows = {m: {key: per_task[m][key] for _, key, _, _ in DIT_COLUMNS} for m in DIT_METHODS if per_task.get(m)}
     return {
         "commit": commit,
         "profile": profile,
@@ -188,6 +188,8 @@ def default_run(task: str, profile: str, src_root: Path, stage: str, run_root: P
         "mean_mpjpe_mm": rows["mean_trajectory"]["mpjpe_mm"],
         "dit_obj_pos_error_m": rows["model"]["obj_pos_error_m"],
         "nn_obj_pos_error_m": rows["nearest_neighbour"]["obj_pos_error_m"],
+        "init_mpjpe_mm": rows.get("retrieved_init", {}).get("mpjpe_mm"),
+        "init_obj_pos_error_m": rows.get("retrieved_init", {}).get("obj_pos_error_m"),
         "dit_foot_sliding": rows["model"]["foot_sliding"],
         "nn_foot_sliding": rows["nearest_neighbour"]["foot_sliding"],
         "gt_foot_sliding": per_task["ground_truth"]["foot_sliding"],

@@ -37,10 +37,12 @@ from pipeline.hoi.corpus import load_corpus  # noqa: E402
 from pipeline.hoi.dataset import Normalizer, TaskContext, key_sequence, samples_of  # noqa: E402
 from pipeline.hoi.dit.configuration_dit import DitShape  # noqa: E402
 from pipeline.hoi.evaluate import EvalSetup, evaluate_motion, mean_trajectory, nearest_neighbour  # noqa: E402
-from pipeline.hoi.generator import HoiGenerator, query_from_keys  # noqa: E402
+from pipeline.hoi.generator import HoiGenerator  # noqa: E402
+from pipeline.hoi.heldout import init_motion  # noqa: E402
 from pipeline.hoi.kinematics import Kinematics  # noqa: E402
 from pipeline.hoi.postprocess import KeyPostprocess  # noqa: E402
-from pipeline.hoi.retrieval import retrieved_keys  # noqa: E402
+from pipeline.hoi.query import query_from_keys  # noqa: E402
+from pipeline.hoi.retrieval import sampling_init  # noqa: E402
 from pipeline.hoi.text import make_text_encoder  # noqa: E402
 from pipeline.hoi.training import fingerprint, train  # noqa: E402
 
@@ -88,7 +90,8 @@ def main() -> int:
     fp = fingerprint(trained, [(s.task, float(np.round(s.x.sum(), 6))) for s in samples], cfg.seed, "validation")
     result = train(gen, samples, tc.train, Path(args.checkpoint), None, cfg.seed, fp)
     variants = json.loads(args.variants)
-    rows = {"nearest_neighbour": [], "mean_trajectory": [], **{str(i): [] for i in range(len(variants))}}
+    rows = {"nearest_neighbour": [], "mean_trajectory": [], **{str(i): [] for i in range(len(variants))},
+            **{f"init{i}": [] for i in range(len(variants))}}  # fmt: skip
     wall = [0.0] * len(variants)
     for j, gt in enumerate(val_seqs):
         # Training episodes keep no layout metadata here; box_lift's object is free (qpos).
@@ -106,13 +109,14 @@ def main() -> int:
             sampling = dataclasses.replace(tc.sampling, **v.get("sampling", {}))
             post = KeyPostprocess(kin, td.bodies, dataclasses.replace(tc.postprocess, **v.get("postprocess", {})))
             t0 = time.perf_counter()
-            init = None
-            if sampling.init == "retrieval":
-                init = retrieved_keys(train_keys, query, sampling.retrieval_key_count_weight)
+            init = sampling_init(train_keys, query, sampling)
             _, dense = gen.generate_dense(query, sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode, init,
                                           post)  # fmt: skip
             wall[i] += time.perf_counter() - t0
             rows[str(i)].append(evaluate_motion(dense, gt, wp_t, wp_xy, setup))
+            if init is not None:  # what the sampler starts from, scored alone
+                start = init_motion(init, sampling, tc.keyactions.contact_mode)
+                rows[f"init{i}"].append(evaluate_motion(start, gt, wp_t, wp_xy, setup))
     nn = _mean(rows["nearest_neighbour"])
     out = {
         "commit": _commit(),
@@ -131,10 +135,15 @@ def main() -> int:
     for i, v in enumerate(variants):
         m = _mean(rows[str(i)])
         ratio = {k: m[k] / nn[k] for k in ("mpjpe_mm", "obj_pos_error_m", "foot_sliding") if nn[k]}
-        out["variants"].append({"variant": v, "model": m, "vs_nearest_neighbour": ratio, "generation_s": wall[i]})
+        init = _mean(rows[f"init{i}"]) if rows[f"init{i}"] else None
+        out["variants"].append({"variant": v, "model": m, "retrieved_init": init, "vs_nearest_neighbour": ratio,
+                                "generation_s": wall[i]})  # fmt: skip
         rounded = json.dumps({k: round(r, 3) for k, r in ratio.items()})
         print(f"{json.dumps(v)}: mpjpe {m['mpjpe_mm']:.1f} obj {m['obj_pos_error_m'] * 100:.2f} cm slide "
               f"{m['foot_sliding']:.2f} | x NN {rounded}", flush=True)  # fmt: skip
+        if init is not None:
+            print(f"  its retrieved init alone: mpjpe {init['mpjpe_mm']:.1f} obj {init['obj_pos_error_m'] * 100:.2f} "
+                  f"cm slide {init['foot_sliding']:.2f}", flush=True)  # fmt: skip
     print(f"NN: mpjpe {nn['mpjpe_mm']:.1f} obj {nn['obj_pos_error_m'] * 100:.2f} cm slide {nn['foot_sliding']:.2f}")
     write_result(args.out, out)
     return 0

@@ -82,13 +82,20 @@ DIT_COLUMNS = (
     ("hand contact F1", "contact_f1", 1.0, 2),
     ("foot sliding", "foot_sliding", 1.0, 2),
 )
-DIT_METHODS = {"model": "**DiT**", "nearest_neighbour": "nearest neighbour", "mean_trajectory": "mean trajectory"}
+DIT_METHODS = {
+    "model": "**DiT**",
+    "retrieved_init": "aligned retrieval (the DiT's start, alone)",
+    "nearest_neighbour": "nearest neighbour",
+    "mean_trajectory": "mean trajectory",
+}
 
 
 def dit_default_run() -> str:
     """The default profile's train_dit stage run (``benchmarks/dit.py --default-run``), with the
     commit and profile it came from."""
-    run = _load("dit")["default_run"]
+    run = _load("dit").get("default_run")
+    if run is None:
+        return "Not measured yet: `python benchmarks/dit.py --default-run`, then `python benchmarks/tables.py`."
     ep = run["episodes"]
     rows = [
         f"`{run['command']}` (commit `{run['commit'][:12]}`, profile `{run['profile']}`, fresh artifacts root): "
@@ -100,13 +107,19 @@ def dit_default_run() -> str:
         "|---|---|" + "---|" * len(DIT_COLUMNS),
     ]
     for method, label in DIT_METHODS.items():
+        if method not in run["methods"]:  # retrieved_init: only with retrieval-initialised sampling
+            continue
         m = run["methods"][method]
         cells = [f"{m[key] * scale:.{digits}f}" for _, key, scale, digits in DIT_COLUMNS]
         rows.append(f"| {run['task']} | {label} | " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
 
-TABLES: dict[str, Callable[[], str]] = {"source_demos": source_demos, "generate": generate}
+TABLES: dict[str, Callable[[], str]] = {
+    "source_demos": source_demos,
+    "generate": generate,
+    "dit_default_run": dit_default_run,
+}
 
 
 def _block(name: str) -> re.Pattern:

@@ -64,6 +64,12 @@ sampling:
   # Retrieval distance: + this x |key-count difference| / query key count (the query's length;
   # 0: the nearest-neighbour baseline's distance). 0.2: pick_drill_from_holder 42.2 -> 37.2 mm.
   retrieval_key_count_weight: 0.2
+  # The retrieved keys adapted to the query's object conditions before sampling (object onto
+  # its start, waypoints and target; the body's approach follows: pipeline/hoi/alignment.py).
+  # box_lift validation split (54 train / 13 validation of the training demos,
+  # benchmarks/dit_validation.py), the retrieved keys alone: MPJPE 24.3 -> 19.7 mm, object
+  # 1.70 -> 0.17 cm, foot sliding 1.21 -> 1.26 (dense nearest neighbour: 32.5 mm, 1.31 cm, 0.89).
+  retrieval_align: true
 # What generated keys go through before interpolation (pipeline/hoi/postprocess.py): the
 # object keeps its initial pose (a condition) until a hand's predicted contact first exceeds
 # contact_threshold; per foot, runs of keys whose predicted contact exceeds it get one ankle

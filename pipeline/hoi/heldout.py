@@ -19,13 +19,17 @@ from pipeline.hoi.corpus import TaskData
 from pipeline.hoi.dataset import key_sequence
 from pipeline.hoi.evaluate import EvalSetup, evaluate_motion, mean_trajectory, nearest_neighbour, physical_metrics
 from pipeline.hoi.generator import HoiGenerator
+from pipeline.hoi.interpolation import interpolate, uniform_times
 from pipeline.hoi.kinematics import Kinematics, write_kinematic_episode
 from pipeline.hoi.postprocess import KeyPostprocess
 from pipeline.hoi.query import HoiQuery, query_from_keys
 from pipeline.hoi.representation import HoiSequence
-from pipeline.hoi.retrieval import retrieved_keys
+from pipeline.hoi.retrieval import RetrievedInit, sampling_init
 
 BASELINES = ("nearest_neighbour", "mean_trajectory")
+# With retrieval-initialised sampling: what the sampler starts from, scored on its own (the
+# retrieved, aligned keys interpolated as the model's are), so what the DiT adds shows.
+RETRIEVED_INIT = "retrieved_init"
 
 
 @dataclass
@@ -67,6 +71,12 @@ def mean_rows(rows: list[dict]) -> dict:
     return {k: float(np.nanmean([r[k] for r in rows])) for k in rows[0]} if rows else {}
 
 
+def init_motion(init: RetrievedInit, sampling, contact_mode: str) -> HoiSequence:
+    """The retrieved keys alone as a dense motion (interpolated at ``sampling.output_hz``)."""
+    keys = init.keys
+    return interpolate(keys, keys.t[0] + uniform_times(keys.t[-1] - keys.t[0], sampling.output_hz), contact_mode)
+
+
 def evaluate_task(gen: HoiGenerator, td: TaskData, train_keys: list[HoiSequence], tc, out) -> dict:
     """The generator, both baselines and the ground truth's physical metrics on the held-out
     episodes of ``td`` (``train_keys``: the task's training key sequences, what
@@ -74,22 +84,22 @@ def evaluate_task(gen: HoiGenerator, td: TaskData, train_keys: list[HoiSequence]
     ``tc.eval.write_samples`` generated motions are written as kinematic episodes under
     ``out`` (the ``train_dit`` artifact paths)."""
     name = td.name
-    rows: dict[str, list] = {"model": [], **{b: [] for b in BASELINES}, "ground_truth": []}
+    rows: dict[str, list] = {"model": [], RETRIEVED_INIT: [], **{b: [] for b in BASELINES}, "ground_truth": []}
     wall, motion_s = 0.0, 0.0
     with atomic_path(out.samples(name)) as tmp:
         tmp.mkdir(parents=True)
         for case in held_out_cases(td, tc):
             j, query = case.index, case.query
             t0 = time.perf_counter()
-            init = None
-            if tc.sampling.init == "retrieval":
-                init = retrieved_keys(train_keys, query, tc.sampling.retrieval_key_count_weight)
+            init = sampling_init(train_keys, query, tc.sampling)
             post = KeyPostprocess(case.kin, td.bodies, tc.postprocess)
             _, dense = gen.generate_dense(query, tc.sampling, tc.eval.sample_seed + j, tc.keyactions.contact_mode,
                                           init, post)  # fmt: skip
             wall += time.perf_counter() - t0
             motion_s += dense.t[-1] - dense.t[0]
             rows["model"].append(score(case, dense))
+            if init is not None:
+                rows[RETRIEVED_INIT].append(score(case, init_motion(init, tc.sampling, tc.keyactions.contact_mode)))
             baselines = {"nearest_neighbour": nearest_neighbour(td.train, case.gt, case.waypoint_t),
                          "mean_trajectory": mean_trajectory(td.train, case.gt)}  # fmt: skip
             for base, motion in baselines.items():
@@ -105,5 +115,5 @@ def evaluate_task(gen: HoiGenerator, td: TaskData, train_keys: list[HoiSequence]
         "held_out_episodes": len(td.held_out),
         "held_out_is_train": td.held_out_is_train,
         "generation_s_per_motion_s": wall / motion_s if motion_s > 0 else None,
-        **{k: mean_rows(v) for k, v in rows.items()},
+        **{k: mean_rows(v) for k, v in rows.items() if v or k != RETRIEVED_INIT},
     }

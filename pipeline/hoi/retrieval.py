@@ -13,6 +13,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pipeline.hoi import rotation as rot
+from pipeline.hoi.alignment import align_to_query
+from pipeline.hoi.dit.configuration_dit import SamplingConfig
 from pipeline.hoi.interpolation import interpolate
 from pipeline.hoi.query import HoiQuery
 from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical, to_global
@@ -97,18 +99,30 @@ class RetrievedInit:
     source_keys: int
 
 
-def retrieved_keys(train_keys: list[HoiSequence], query: HoiQuery, key_count_weight: float = 0.0) -> RetrievedInit:
+def retrieved_keys(
+    train_keys: list[HoiSequence], query: HoiQuery, key_count_weight: float = 0.0, align: bool = False
+) -> RetrievedInit:
     """The training key sequence nearest to ``query`` by its conditioning (key-index waypoint
     positions) plus ``key_count_weight`` times the relative difference of the key counts,
     with ``query.n_keys`` keys, re-anchored at the query's initial pelvis frame and starting at
     its initial time; its own timing is kept (the query gives none). The key count is the
     query's length (what the nearest-neighbour baseline's duration is to it): a sequence with
     another count is resampled over its key index, so its keys no longer sit at the same
-    events of the motion as the query's, and its key times are a poorer guide."""
+    events of the motion as the query's, and its key times are a poorer guide. ``align``: then
+    adapted to the query's object conditions (:func:`pipeline.hoi.alignment.align_to_query`)."""
     u, cond = query_conditioning(query)
     dist = [conditioning_distance(conditioning(key_clock(k), u), cond)
             + key_count_weight * abs(len(k) - query.n_keys) / max(query.n_keys, 1) for k in train_keys]  # fmt: skip
     source = train_keys[int(np.argmin(dist))]
     canon = resample_keys(to_canonical(source, PlanarFrame.of_root(source, 0)), query.n_keys)
     canon = replace(canon, t=canon.t - canon.t[0] + float(query.initial.t[0]))
-    return RetrievedInit(to_global(canon, PlanarFrame.of_root(query.initial, 0)), len(source))
+    keys = to_global(canon, PlanarFrame.of_root(query.initial, 0))
+    return RetrievedInit(align_to_query(keys, query) if align else keys, len(source))
+
+
+def sampling_init(train_keys: list[HoiSequence], query: HoiQuery, sampling: SamplingConfig) -> RetrievedInit | None:
+    """What ``sampling`` starts ``query``'s generation from: the retrieved keys
+    (``sampling.init: retrieval``, with its key-count weight and alignment), else None."""
+    if sampling.init != "retrieval":
+        return None
+    return retrieved_keys(train_keys, query, sampling.retrieval_key_count_weight, sampling.retrieval_align)

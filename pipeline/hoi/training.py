@@ -18,6 +18,7 @@ import torch
 from tqdm import tqdm
 
 from pipeline.artifacts.atomic import atomic_path
+from pipeline.artifacts.live import open_live
 from pipeline.hoi.config import LrSchedule, TrainConfig
 from pipeline.hoi.dataset import Sample, make_batch
 from pipeline.hoi.generator import HoiGenerator
@@ -108,7 +109,7 @@ def train(
             start, before_s = int(state["step"]), float(state.get("wall_s", 0.0))
             torch.set_rng_state(state["torch_rng"])
             rng.bit_generator.state = state["numpy_rng"]
-    live = _live(live_dir, resume=start > 0)
+    live = open_live(live_dir, resume=start > 0)
     result = TrainResult(steps=start, resumed_from=start)
     t0 = time.perf_counter()
     gen.model.train()
@@ -150,11 +151,3 @@ def train(
         gen.model.load_state_dict(ema.state_dict())
     gen.model.eval()
     return result
-
-
-def _live(live_dir: Path | None, resume: bool):
-    if live_dir is None:
-        return None
-    from dvclive import Live
-
-    return Live(str(live_dir), resume=resume, save_dvc_exp=False, dvcyaml=None, report=None)

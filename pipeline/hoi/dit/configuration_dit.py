@@ -65,6 +65,9 @@ class SamplingConfig:
     init_timing: InitTiming = MISSING
     # Retrieval distance: conditioning distance + this x the relative key-count difference.
     retrieval_key_count_weight: float = MISSING
+    # The retrieved keys adapted to the query's object conditions before sampling
+    # (pipeline.hoi.alignment: object onto the query's start, waypoints and target; body follows).
+    retrieval_align: bool = MISSING
 
 
 @dataclass

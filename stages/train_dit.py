@@ -33,7 +33,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     torch.manual_seed(cfg.seed)
     tc = cfg.train_dit
     out = ArtifactPaths(paths.root, tc.group).train_dit
-    check_sampling(tc.sampling)
+    check_sampling(tc.sampling, tc.train.noise_max_fraction)
     sources = train_sources(cfg.task.name, tc.source_stage, tc.extra_sources)
     corpus = load_corpus(paths.root, sources, tc.data, cfg.robot, cfg.sim)
     ts = training_set(corpus, tc)

@@ -93,6 +93,7 @@ train:
   lr_schedule: constant
   warmup_steps: 200
   min_lr_ratio: 0.05
+  noise_max_fraction: 1.0
   log_every: 50
   checkpoint_every: 500
   resume: true

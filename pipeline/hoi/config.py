@@ -98,6 +98,10 @@ class TrainConfig:
     lr_schedule: LrSchedule = MISSING
     warmup_steps: int = at_least(0)
     min_lr_ratio: float = in_range(0.0, 1.0)
+    # (0, 1]: training draws its diffusion steps from the first this fraction of them only --
+    # the noise levels retrieval-initialised sampling visits (init_strength at most this; 1:
+    # every level, what sampling from noise needs).
+    noise_max_fraction: float = in_range(0.0, 1.0, low_open=True)
     log_every: int = positive()
     checkpoint_every: int = positive()
     resume: bool = MISSING

@@ -37,10 +37,14 @@ class Diffusion:
         a = self._abar(n)
         return a.sqrt() * x0 + (1 - a).sqrt() * noise
 
-    def loss(self, model, batch: dict[str, torch.Tensor], generator: torch.Generator | None = None):
-        """L1 between the predicted and the true clean tokens (over valid tokens)."""
+    def loss(
+        self, model, batch: dict[str, torch.Tensor], generator: torch.Generator | None = None, max_fraction: float = 1.0
+    ):
+        """L1 between the predicted and the true clean tokens (over valid tokens), at diffusion
+        steps drawn uniformly from the first ``max_fraction`` of them (at least one)."""
         x0 = batch["x"]
-        n = torch.randint(0, self.steps, (x0.shape[0],), generator=generator)
+        high = max(1, min(self.steps, math.ceil(max_fraction * self.steps)))
+        n = torch.randint(0, high, (x0.shape[0],), generator=generator)
         noise = torch.randn(x0.shape, generator=generator)
         pred = model(self.q_sample(x0, n, noise), n, batch["cond"], batch["mask"], batch["text"], batch["bps"])
         return (pred - x0).abs().mean()

@@ -29,11 +29,16 @@ from pipeline.hoi.retrieval import RetrievedInit, point_in_frame
 from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
 
 
-def check_sampling(sampling: SamplingConfig) -> None:
-    """Fail on a sampling init the generator does not know (before any data is loaded)."""
+def check_sampling(sampling: SamplingConfig, noise_max_fraction: float = 1.0) -> None:
+    """Fail on a sampling init the generator does not know (before any data is loaded), or
+    one that visits noise levels a model trained up to ``noise_max_fraction`` never saw."""
     SamplingInit(sampling.init), InitTiming(sampling.init_timing)  # raise on a name they do not know
     if not 0.0 < sampling.init_strength <= 1.0:
         raise ValueError(f"train_dit.sampling.init_strength must be in (0, 1], got {sampling.init_strength}")
+    strength = sampling.init_strength if sampling.init == "retrieval" else 1.0
+    if strength > noise_max_fraction + 1e-9:
+        raise ValueError(f"train_dit.sampling: init {sampling.init} at strength {strength} visits noise levels "
+                         f"above train_dit.train.noise_max_fraction {noise_max_fraction} (never trained)")  # fmt: skip
 
 
 class HoiGenerator:

@@ -119,7 +119,7 @@ def train(
     for step in range(start + 1, cfg.steps + 1):
         idx = rng.integers(len(samples), size=cfg.batch_size)
         batch = make_batch([samples[i] for i in idx], gen.contexts, gen.normalizer, rng)
-        loss = gen.diffusion.loss(gen.model, batch)
+        loss = gen.diffusion.loss(gen.model, batch, max_fraction=cfg.noise_max_fraction)
         for group in opt.param_groups:
             group["lr"] = lr_at(step, cfg)
         opt.zero_grad(set_to_none=True)

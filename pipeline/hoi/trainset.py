@@ -22,7 +22,7 @@ from pipeline.hoi.training import fingerprint
 
 # The train settings a checkpoint depends on; more steps (or another cadence) resume the same run.
 TRAINED_KEYS = ("batch_size", "lr", "weight_decay", "grad_clip", "ema_decay", "lr_schedule", "warmup_steps",
-                "min_lr_ratio")  # fmt: skip
+                "min_lr_ratio", "noise_max_fraction")  # fmt: skip
 
 
 @dataclass

@@ -20,7 +20,7 @@ torch.set_num_threads(1)
 
 def _cfg(steps: int, ema_decay: float = 0.0, schedule: str = "constant") -> TrainConfig:
     return TrainConfig(steps=steps, batch_size=8, lr=2e-3, weight_decay=0.0, grad_clip=1.0, ema_decay=ema_decay,
-                       lr_schedule=schedule, warmup_steps=10, min_lr_ratio=0.1,
+                       lr_schedule=schedule, warmup_steps=10, min_lr_ratio=0.1, noise_max_fraction=1.0,
                        log_every=10, checkpoint_every=20, resume=True)  # fmt: skip
 
 

@@ -41,6 +41,8 @@ def test_train_dit_smoke_end_to_end(tmp_path):
         # retrieves it exactly, and the model (started from it, re-running 30 % of the DDIM
         # trajectory) stays within centimetres of it (2.8 mm measured for box_lift).
         assert metrics["held_out_is_train"] and metrics["nearest_neighbour"]["mpjpe_mm"] < 1.0
+        # The sampler's start scored alone: the same episode, aligned to its own conditions.
+        assert metrics["retrieved_init"]["mpjpe_mm"] < 1.0
         assert 0.0 < metrics["model"]["mpjpe_mm"] < 50.0
         episode = read_episode(out.sample(task, 0))
         assert episode.meta.kinematic and "/hoi/contacts" in episode.streams

@@ -95,3 +95,28 @@ def test_condition_mask_layout_and_checkpoint_round_trip(tmp_path: Path):
     clone = HoiGenerator.from_state(gen.state())
     for a, b in zip(clone.model.state_dict().values(), gen.model.state_dict().values(), strict=True):
         assert torch.equal(a, b)
+
+
+def test_noise_max_fraction_draws_only_the_low_noise_steps_and_sampling_must_stay_there():
+    from pipeline.hoi.diffusion import Diffusion
+    from pipeline.hoi.dit.configuration_dit import DiffusionConfig
+    from pipeline.hoi.generator import check_sampling
+
+    seen = []
+
+    def model(x, n, *rest):
+        seen.append(n.clone())
+        return torch.zeros_like(x)
+
+    diff = Diffusion(DiffusionConfig(100, "cosine"))
+    batch = {k: torch.zeros(256, 4, 3) for k in ("x", "cond", "mask")} | {"text": None, "bps": None}
+    diff.loss(model, batch, torch.Generator().manual_seed(0), max_fraction=0.3)
+    diff.loss(model, batch, torch.Generator().manual_seed(0))
+    assert int(seen[0].max()) == 29 and int(seen[0].min()) == 0  # steps 0..29 of 100
+    assert int(seen[1].max()) > 90
+    ok = SamplingConfig("ddim", 20, 50.0, "retrieval", 0.3, "matched", 0.2, True)
+    check_sampling(ok, 0.3)
+    with pytest.raises(ValueError, match="noise_max_fraction"):
+        check_sampling(SamplingConfig("ddim", 20, 50.0, "retrieval", 0.5, "matched", 0.2, True), 0.3)
+    with pytest.raises(ValueError, match="noise_max_fraction"):
+        check_sampling(SamplingConfig("ddim", 20, 50.0, "noise", 0.3, "matched", 0.2, True), 0.3)

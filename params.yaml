@@ -771,6 +771,7 @@ train_dit:
     init_timing: matched
     retrieval_key_count_weight: 0.2
     retrieval_align: true
+    init_hold: []
   postprocess:
     object_rest: true
     foot_lock: true

@@ -70,6 +70,7 @@ sampling:
   # benchmarks/dit_validation.py), the retrieved keys alone: MPJPE 24.3 -> 19.7 mm, object
   # 1.70 -> 0.17 cm, foot sliding 1.21 -> 1.26 (dense nearest neighbour: 32.5 mm, 1.31 cm, 0.89).
   retrieval_align: true
+  init_hold: []
 # What generated keys go through before interpolation (pipeline/hoi/postprocess.py): the
 # object keeps its initial pose (a condition) until a hand's predicted contact first exceeds
 # contact_threshold; per foot, runs of keys whose predicted contact exceeds it get one ankle

@@ -24,7 +24,7 @@ from pipeline.hoi.dit.modeling_dit import DitDenoiser
 from pipeline.hoi.interpolation import interpolate, uniform_times
 from pipeline.hoi.masks import condition_mask
 from pipeline.hoi.query import HoiQuery
-from pipeline.hoi.representation import HoiSequence, PlanarFrame, to_canonical
+from pipeline.hoi.representation import GROUPS, HoiSequence, PlanarFrame, to_canonical
 from pipeline.hoi.retrieval import RetrievedInit, point_in_frame
 from pipeline.hoi.windows import WindowConfig, from_tokens, pad_keys, tokens, window_plan, window_tokens
 
@@ -35,6 +35,9 @@ def check_sampling(sampling: SamplingConfig, noise_max_fraction: float = 1.0) ->
     SamplingInit(sampling.init), InitTiming(sampling.init_timing)  # raise on a name they do not know
     if not 0.0 < sampling.init_strength <= 1.0:
         raise ValueError(f"train_dit.sampling.init_strength must be in (0, 1], got {sampling.init_strength}")
+    unknown = [g for g in sampling.init_hold if g not in GROUPS]
+    if unknown:
+        raise ValueError(f"train_dit.sampling.init_hold: unknown feature groups {unknown} (known: {', '.join(GROUPS)})")
     strength = sampling.init_strength if sampling.init == "retrieval" else 1.0
     if strength > noise_max_fraction + 1e-9:
         raise ValueError(f"train_dit.sampling: init {sampling.init} at strength {strength} visits noise levels "
@@ -147,7 +150,7 @@ class HoiGenerator:
                 cond[k - 1, xy : xy + 3] = point_in_frame(np.asarray(query.target, dtype=np.float64), frame)
             c = torch.as_tensor(self.normalizer.norm(cond, query.task).astype(np.float32) * mask)[None]
             m = torch.as_tensor(mask)[None]
-            x_init, hold = self._window_init(init_keys, w, query.task, keep_times)
+            x_init, hold = self._window_init(init_keys, w, query.task, keep_times, sampling.init_hold)
             x = self.diffusion.sample(self.model, c, m, text, bps, sampling.sampler, sampling.ddim_steps, gen,
                                       x_init, sampling.init_strength, hold)  # fmt: skip
             x = self.normalizer.denorm(x[0].numpy().astype(np.float64), query.task)
@@ -157,7 +160,7 @@ class HoiGenerator:
         out = HoiSequence.from_features(times, feats, like.joint_names, like.keypoint_names)
         return out.take(slice(0, query.n_keys)) if query.n_keys < n else out
 
-    def _window_init(self, init_keys: HoiSequence | None, w, task: str, keep_times: bool):
+    def _window_init(self, init_keys: HoiSequence | None, w, task: str, keep_times: bool, groups=()):
         """Window ``w``'s start tokens from the retrieved keys (normalized, their own canonical
         frame, as training cuts windows) and the channels held to them: tau with
         ``keep_times``. (None, None) without retrieved keys."""
@@ -165,10 +168,13 @@ class HoiGenerator:
             return None, None
         x = window_tokens(init_keys, w, self.window.keys)[0]
         x_init = torch.as_tensor(self.normalizer.norm(x, task).astype(np.float32))[None]
-        if not keep_times:
+        if not keep_times and not groups:
             return x_init, None
         hold = torch.zeros_like(x_init)
-        hold[..., 0] = 1.0  # tau: the key times of the retrieved motion
+        hold[..., 0] = float(keep_times)  # tau: the key times of the retrieved motion
+        for g in groups:  # feature groups after tau (token channel 0)
+            s = init_keys.layout.slices[g]
+            hold[..., s.start + 1 : s.stop + 1] = 1.0
         return x_init, hold
 
     def generate_dense(

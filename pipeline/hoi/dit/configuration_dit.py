@@ -68,6 +68,9 @@ class SamplingConfig:
     # The retrieved keys adapted to the query's object conditions before sampling
     # (pipeline.hoi.alignment: object onto the query's start, waypoints and target; body follows).
     retrieval_align: bool = MISSING
+    # Feature groups (pipeline.hoi.representation.GROUPS) held at the retrieved motion's in
+    # every x0 estimate, as tau is by init_timing (e.g. [root_pos]: the DiT fills in the rest).
+    init_hold: list[str] = MISSING
 
 
 @dataclass

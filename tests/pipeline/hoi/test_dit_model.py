@@ -77,7 +77,7 @@ def test_masks_respected_in_samples_ddpm_and_ddim():
     gen, _, keys = tiny_generator(seqs)  # untrained: the in-filling alone must hold the condition
     query = query_from_keys(keys[0], "toy", "lift the box", gen.window.waypoint_every)
     for sampler in ("ddpm", "ddim"):
-        out = gen.generate_keys(query, SamplingConfig(sampler, 4, 50.0, "noise", 1.0, "model", 0.0), seed=0)
+        out = gen.generate_keys(query, SamplingConfig(sampler, 4, 50.0, "noise", 1.0, "model", 0.0, False, []), seed=0)
         assert len(out) == len(keys[0])
         np.testing.assert_allclose(out.features()[0], keys[0].features()[0], atol=1e-5)
         for g, xy in query.waypoints.items():
@@ -114,9 +114,11 @@ def test_noise_max_fraction_draws_only_the_low_noise_steps_and_sampling_must_sta
     diff.loss(model, batch, torch.Generator().manual_seed(0))
     assert int(seen[0].max()) == 29 and int(seen[0].min()) == 0  # steps 0..29 of 100
     assert int(seen[1].max()) > 90
-    ok = SamplingConfig("ddim", 20, 50.0, "retrieval", 0.3, "matched", 0.2, True)
+    ok = SamplingConfig("ddim", 20, 50.0, "retrieval", 0.3, "matched", 0.2, True, [])
     check_sampling(ok, 0.3)
     with pytest.raises(ValueError, match="noise_max_fraction"):
-        check_sampling(SamplingConfig("ddim", 20, 50.0, "retrieval", 0.5, "matched", 0.2, True), 0.3)
+        check_sampling(SamplingConfig("ddim", 20, 50.0, "retrieval", 0.5, "matched", 0.2, True, []), 0.3)
     with pytest.raises(ValueError, match="noise_max_fraction"):
-        check_sampling(SamplingConfig("ddim", 20, 50.0, "noise", 0.3, "matched", 0.2, True), 0.3)
+        check_sampling(SamplingConfig("ddim", 20, 50.0, "noise", 0.3, "matched", 0.2, True, []), 0.3)
+    with pytest.raises(ValueError, match="init_hold"):
+        check_sampling(SamplingConfig("ddim", 20, 50.0, "retrieval", 0.3, "matched", 0.2, True, ["pelvis"]), 1.0)

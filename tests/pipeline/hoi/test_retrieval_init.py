@@ -106,7 +106,7 @@ def test_retrieval_init_respects_the_masks(strength: float, timing: str):
     truth.obj_pos = truth.obj_pos + np.array([0.2, -0.1, 0.05])  # conditions no training motion has
     query = query_from_keys(truth, "toy", "lift the box", gen.window.waypoint_every)
     init = retrieved_keys([keys[0], keys[2]], query)
-    sampling = SamplingConfig("ddim", 4, 50.0, "retrieval", strength, timing, 0.0)
+    sampling = SamplingConfig("ddim", 4, 50.0, "retrieval", strength, timing, 0.0, False, [])
     out = gen.generate_keys(query, sampling, seed=0, init=init)
     assert len(out) == len(truth) > gen.window.keys  # several windows
     np.testing.assert_allclose(out.features()[0], truth.features()[0], atol=1e-5)
@@ -116,7 +116,7 @@ def test_retrieval_init_respects_the_masks(strength: float, timing: str):
     if timing == "retrieval":  # every key time that of the retrieved motion (float32 rounding)
         np.testing.assert_allclose(np.diff(out.t), np.diff(init.keys.t), atol=1e-4)
     if strength == 1.0 and timing == "model":  # the plain sampler: the init is not used
-        plain = gen.generate_keys(query, SamplingConfig("ddim", 4, 50.0, "noise", 1.0, "model", 0.0), seed=0)
+        plain = gen.generate_keys(query, SamplingConfig("ddim", 4, 50.0, "noise", 1.0, "model", 0.0, False, []), seed=0)
         np.testing.assert_array_equal(out.features(), plain.features())
     with pytest.raises(ValueError, match="retrieved keys"):
         gen.generate_keys(query, sampling, seed=0)  # a generator without a training set: noise only
@@ -131,8 +131,23 @@ def test_matched_timing_keeps_the_retrieved_times_only_for_the_same_key_count():
     assert same.source_keys == query.n_keys != other.source_keys
 
     def run(init, timing):
-        return gen.generate_keys(query, SamplingConfig("ddim", 4, 50.0, "retrieval", 0.5, timing, 0.0), 0, init)
+        sampling = SamplingConfig("ddim", 4, 50.0, "retrieval", 0.5, timing, 0.0, False, [])
+        return gen.generate_keys(query, sampling, 0, init)
 
     np.testing.assert_array_equal(run(same, "matched").t, run(same, "retrieval").t)
     np.testing.assert_array_equal(run(other, "matched").t, run(other, "model").t)
     assert not np.allclose(run(other, "matched").t, run(other, "retrieval").t)
+
+
+def test_init_hold_keeps_the_held_groups_of_the_retrieved_motion():
+    seqs = [piecewise_linear(list(range(6, 80, 6)), n=81, seed=s) for s in range(3)]
+    gen, _, keys = tiny_generator(seqs)  # untrained: only the hold can keep the root
+    query = query_from_keys(keys[1], "toy", "lift the box", gen.window.waypoint_every)
+    init = retrieved_keys([keys[0], keys[2]], query)
+    first = slice(1, gen.window.keys)  # the first window's generated keys: the query's frame
+    out = {}
+    for hold in ([], ["root_pos", "root_rot"]):
+        sampling = SamplingConfig("ddim", 4, 50.0, "retrieval", 0.5, "retrieval", 0.0, False, hold)
+        out[len(hold)] = gen.generate_keys(query, sampling, seed=0, init=init)
+    np.testing.assert_allclose(out[2].root_pos[first], init.keys.root_pos[first], atol=1e-4)
+    assert np.abs(out[0].root_pos[first] - init.keys.root_pos[first]).max() > 1e-2

@@ -767,11 +767,14 @@ train_dit:
     ddim_steps: 20
     output_hz: 250
     init: retrieval
-    init_strength: 0.3
-    init_timing: matched
+    init_strength: 0.05
+    init_timing: retrieval
     retrieval_key_count_weight: 0.2
     retrieval_align: true
-    init_hold: []
+    init_hold:
+    - root_pos
+    - obj_pos
+    - obj_rot
   postprocess:
     object_rest: true
     foot_lock: true

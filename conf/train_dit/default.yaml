@@ -53,24 +53,34 @@ sampling:
   # (box_lift / push_button / drill_lift / pick_drill_from_holder) against noise 21.9 / 24.5 /
   # 64.0 / 53.7 and nearest-neighbour retrieval 18.4 / 30.1 / 57.3 / 42.4 (docs/hoi.md).
   init: retrieval
-  # (0, 1], the fraction of the diffusion trajectory re-run: 0.3, 0.5, 0.7 within 1 mm of each
-  # other; 0.3 slides the feet least and runs 6 of the 20 DDIM steps
-  init_strength: 0.3
+  # (0, 1], the fraction of the diffusion trajectory re-run. Measured on the box_lift validation
+  # split (54 train / 13 validation of the training demos, benchmarks/dit_validation.py, a
+  # 1000-step checkpoint of this profile; docs/hoi.md): with init_timing retrieval and
+  # init_hold [root_pos], 0.05 (one denoising call at step 0 on the aligned start) 21.1 mm
+  # against 21.7 at 0.1 and 22.5 at 0.3; without the hold 29.5 / 31.9 / 32.9 mm.
+  init_strength: 0.05
   # model | retrieval | matched: who sets the key times (tau). The denoiser's are its weakest
-  # channel (one denoising call on a clean retrieved motion: box_lift 18.8 -> 21.7 mm, 16.3 with
-  # its times kept); a retrieved sequence with another key count is resampled over its key
-  # index, so its times are kept only when the counts match (matched).
-  init_timing: matched
+  # channel; matched keeps the retrieved times only when the key counts match (rare: box_lift
+  # demos have 100-246 keys). Validation split: retrieval is better at every strength and
+  # length measured (1000 steps, 0.3: 37.3 -> 32.9 mm, foot sliding 2.26 -> 1.65; 0.1: 36.9 ->
+  # 31.9; 500 steps, 0.3: 53.1 -> 44.0).
+  init_timing: retrieval
   # Retrieval distance: + this x |key-count difference| / query key count (the query's length;
   # 0: the nearest-neighbour baseline's distance). 0.2: pick_drill_from_holder 42.2 -> 37.2 mm.
   retrieval_key_count_weight: 0.2
   # The retrieved keys adapted to the query's object conditions before sampling (object onto
   # its start, waypoints and target; the body's approach follows: pipeline/hoi/alignment.py).
-  # box_lift validation split (54 train / 13 validation of the training demos,
-  # benchmarks/dit_validation.py), the retrieved keys alone: MPJPE 24.3 -> 19.7 mm, object
-  # 1.70 -> 0.17 cm, foot sliding 1.21 -> 1.26 (dense nearest neighbour: 32.5 mm, 1.31 cm, 0.89).
+  # Validation split, the retrieved keys alone: MPJPE 24.3 -> 19.7 mm, object 1.70 -> 0.17
+  # cm, foot sliding 1.21 -> 1.26 (dense nearest neighbour: 32.5 mm, 1.31 cm, 0.89); the DiT
+  # from it (500 steps, 0.3, matched): 54.3 -> 53.1 mm.
   retrieval_align: true
-  init_hold: []
+  # Feature groups held at the (aligned) retrieved motion's in every x0 estimate: the denoiser
+  # moves the pelvis most (one call at step 0: root error 1.8 -> 2.8 cm). Validation split,
+  # 1000 steps, 0.05, timing retrieval: [] 29.5 mm / 0.86 cm object / foot sliding 1.54;
+  # [root_pos] 21.1 / 0.85 / 1.30; [root_pos, obj_pos, obj_rot] 21.2 / 0.33 / 1.30 (the DiT
+  # then generates joints and contacts; nearest neighbour 32.5 / 1.31 / 0.89; the aligned
+  # start alone 19.7 / 0.17 / 1.26: the DiT does not add to it at 1000 steps).
+  init_hold: [root_pos, obj_pos, obj_rot]
 # What generated keys go through before interpolation (pipeline/hoi/postprocess.py): the
 # object keeps its initial pose (a condition) until a hand's predicted contact first exceeds
 # contact_threshold; per foot, runs of keys whose predicted contact exceeds it get one ankle
@@ -94,6 +104,9 @@ train:
   lr_schedule: constant
   warmup_steps: 200
   min_lr_ratio: 0.05
+  # Training's diffusion steps from the first this fraction only (the levels sampling from a
+  # retrieved start visits). Validation split, 1000 steps: 0.3 is worse at every sampling
+  # setting (0.1, timing retrieval: 35.1 mm against 31.9 with 1.0), though its loss is lower.
   noise_max_fraction: 1.0
   log_every: 50
   checkpoint_every: 500

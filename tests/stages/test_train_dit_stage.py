@@ -38,8 +38,8 @@ def test_train_dit_smoke_end_to_end(tmp_path):
         metrics = json.loads(out.task_metrics(task).read_text())
         assert {"model", "nearest_neighbour", "mean_trajectory", "ground_truth"} <= set(metrics)
         # One standing episode per task, held out and trained on: the nearest-neighbour baseline
-        # retrieves it exactly, and the model (started from it, re-running 30 % of the DDIM
-        # trajectory) stays within centimetres of it (2.8 mm measured for box_lift).
+        # retrieves it exactly, and the model (started from it, re-running 5 % of the DDIM
+        # trajectory) stays within centimetres of it.
         assert metrics["held_out_is_train"] and metrics["nearest_neighbour"]["mpjpe_mm"] < 1.0
         # The sampler's start scored alone: the same episode, aligned to its own conditions.
         assert metrics["retrieved_init"]["mpjpe_mm"] < 1.0

@@ -44,7 +44,8 @@ from pipeline.hoi.postprocess import KeyPostprocess  # noqa: E402
 from pipeline.hoi.query import query_from_keys  # noqa: E402
 from pipeline.hoi.retrieval import sampling_init  # noqa: E402
 from pipeline.hoi.text import make_text_encoder  # noqa: E402
-from pipeline.hoi.training import fingerprint, train  # noqa: E402
+from pipeline.hoi.training import train  # noqa: E402
+from pipeline.hoi.trainset import checkpoint_fingerprint  # noqa: E402
 
 KEYS = tuple(key for _, key, _, _ in DIT_COLUMNS)
 
@@ -86,8 +87,8 @@ def main() -> int:
     names = {"joint_names": train_seqs[0].joint_names, "keypoint_names": train_seqs[0].keypoint_names}
     gen = HoiGenerator(tc.model, tc.diffusion, tc.window, shape, Normalizer.fit(samples, tc.data.normalize), ctx,
                        basis, names)  # fmt: skip
-    trained = dataclasses.asdict(tc) | {"eval": None, "sampling": None, "postprocess": None}
-    fp = fingerprint(trained, [(s.task, float(np.round(s.x.sum(), 6))) for s in samples], cfg.seed, "validation")
+    # The stage's fingerprint (the step count is not in it: more steps resume the same run).
+    fp = checkpoint_fingerprint(tc, [(s.task, float(np.round(s.x.sum(), 6))) for s in samples], cfg.seed)
     result = train(gen, samples, tc.train, Path(args.checkpoint), None, cfg.seed, fp)
     variants = json.loads(args.variants)
     rows = {"nearest_neighbour": [], "mean_trajectory": [], **{str(i): [] for i in range(len(variants))},

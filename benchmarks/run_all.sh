@@ -62,13 +62,16 @@ run() {
       else
         $PY benchmarks/generate.py --trials 20
       fi ;;
-    # ~15 min (plus episodes): key-action vs dense DiT, 2000 training steps each
+    # ~15 min (plus episodes): key-action vs dense DiT, 2000 training steps each; then ~16 min:
+    # the default profile's train_dit stage on box_lift (3000 steps) as default_run, same file
     dit)
       dit_episodes
       if [[ -n "${QUICK:-}" ]]; then
         $PY benchmarks/dit.py --profile smoke --steps 20 --tasks box_lift --artifacts-root "$DIT_ARTIFACTS" $(out dit)
+        $PY benchmarks/dit.py --default-run --profile smoke --artifacts-root "$DIT_ARTIFACTS" $(out dit)
       else
         $PY benchmarks/dit.py --tasks "${DIT_TASKS[@]}" --artifacts-root "$DIT_ARTIFACTS"
+        $PY benchmarks/dit.py --default-run --artifacts-root "$DIT_ARTIFACTS"
       fi ;;
     *)  # no entry here: the command its committed result records, else the script's defaults
       if [[ ! -f benchmarks/$name.py ]]; then echo "unknown benchmark '$name'" >&2; exit 2; fi

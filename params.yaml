@@ -965,6 +965,10 @@ train_tracker:
     epochs: 30
     batch_size: 512
     lr: 0.001
+    dagger_rounds: 8
+    dagger_steps: 150
+    dagger_epochs: 3
+    dagger_noise: 0.1
   ppo:
     iterations: 300
     steps_per_env: 24

@@ -41,6 +41,6 @@ train_tracker:
   num_envs: 4
   episode_s: 1.0
   model: {actor_hidden: [64, 64], critic_hidden: [64, 64]}
-  distill: {epochs: 2, batch_size: 256}
+  distill: {epochs: 2, batch_size: 256, dagger_rounds: 1, dagger_steps: 4, dagger_epochs: 1}
   ppo: {iterations: 2, steps_per_env: 8, epochs: 1, minibatches: 2, critic_warmup: 1, checkpoint_every: 1}
   eval: {clips: 1, train_clips: 1, max_s: 1.0, write_episodes: 1}

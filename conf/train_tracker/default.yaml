@@ -59,6 +59,10 @@ distill:
   epochs: 30
   batch_size: 512
   lr: 1.0e-3
+  dagger_rounds: 8
+  dagger_steps: 150
+  dagger_epochs: 3
+  dagger_noise: 0.1
 ppo:
   iterations: 300
   steps_per_env: 24

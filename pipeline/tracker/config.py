@@ -85,6 +85,11 @@ class DistillConfig:
     epochs: int = at_least(0)
     batch_size: int = positive()
     lr: float = positive()
+    # DAgger rounds after it: the policy's own visited states, labelled by their frames
+    dagger_rounds: int = at_least(0)
+    dagger_steps: int = positive()  # policy steps per env per round
+    dagger_epochs: int = positive()  # refit epochs per round (new samples + as many distillation ones)
+    dagger_noise: float = at_least(0.0)  # action noise of the rollouts (visits states off the policy's path)
 
 
 @dataclass

@@ -75,6 +75,25 @@ def _pad(state, n: int):
     return type(state)(**{name: np.concatenate([v, np.repeat(v[:1], n - k, 0)]) for name, v in cols.items()})
 
 
+def _fit(ac: ActorCritic, opt, x: torch.Tensor, y: torch.Tensor, epochs: int, bs: int, gen, sched=None) -> float:
+    """Epochs of minibatch MSE regression of the actor's mean; the last epoch's mean loss."""
+    n, mse = len(x), float("nan")
+    for _ in range(epochs):
+        perm = torch.randperm(n, generator=gen)
+        total = 0.0
+        for s in range(0, n, bs):
+            idx = perm[s : s + bs]
+            loss = ((ac.act_mean(x[idx]) - y[idx]) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            if sched is not None:
+                sched.step()
+            total += loss.item() * len(idx)
+        mse = total / n
+    return mse
+
+
 def distill(ac: ActorCritic, obs: np.ndarray, labels: np.ndarray, cfg: TrainTrackerConfig, seed: int) -> dict:
     """Regresses the actor's mean on the labels; the normalizer is fit to the set first."""
     t0 = time.perf_counter()
@@ -170,6 +189,42 @@ class Trainer:
         return True
 
     # --------------------------------------------------------------- phases
+    def dagger(self, base_obs: np.ndarray, base_labels: np.ndarray) -> list[dict]:
+        """DAgger rounds: roll out the distilled policy in physics, label the visited states
+        (the labels are the frames', so every visited state has one), refit on them plus as
+        many distillation samples. Returns per round the failures per 1000 policy steps."""
+        d = self.cfg.distill
+        if d.dagger_rounds == 0 or len(base_obs) == 0:
+            return []
+        gen = torch.Generator().manual_seed(self.seed + 2)
+        opt = torch.optim.Adam(self.ac.actor.parameters(), lr=d.lr)
+        xs, ys, rounds = [], [], []
+        t0 = time.perf_counter()
+        obs = self.task.reset_all()
+        for r in tqdm(range(d.dagger_rounds), desc="train_tracker: DAgger", leave=False):
+            fails = 0
+            for _ in range(d.dagger_steps):
+                o = torch.from_numpy(obs)
+                with torch.no_grad():
+                    a = self.ac.act_mean(o)
+                    a = a + d.dagger_noise * torch.randn(a.shape, generator=gen)
+                lbl, has = self.env.label()
+                xs.append(obs[has])
+                ys.append(lbl[has].astype(np.float32))
+                step = self.task.step(a.numpy().astype(np.float64))
+                fails += int((step.done & ~step.time_out).sum())
+                obs = step.obs
+            x = np.concatenate(xs)
+            pick = torch.randint(len(base_obs), (len(x),), generator=gen).numpy()
+            xt = torch.from_numpy(np.concatenate([x, base_obs[pick]]))
+            yt = torch.from_numpy(np.concatenate([np.concatenate(ys), base_labels[pick]]))
+            mse = _fit(self.ac, opt, xt, yt, d.dagger_epochs, d.batch_size, gen)
+            rounds.append({"round": r, "samples": len(x), "mse": mse,
+                           "failures_per_1k_steps": 1000 * fails / (d.dagger_steps * self.env.num_envs),
+                           "wall_s": time.perf_counter() - t0})  # fmt: skip
+        self.task.reset_all()
+        return rounds
+
     def run(self, resume: bool, after_distill=None) -> TrainResult:
         cfg = self.cfg
         resumed = self.iteration if resume and self.load() else None
@@ -178,6 +233,7 @@ class Trainer:
         else:
             obs, labels = distillation_set(self.lib, self.lib.sets["train"], cfg)
             self.distill_info = distill(self.ac, obs, labels, cfg, self.seed)
+            self.distill_info["dagger"] = self.dagger(obs, labels)
             self.save()
         if after_distill is not None and resumed is None:
             after_distill(self.ac)

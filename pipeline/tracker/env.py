@@ -72,6 +72,8 @@ class Batch:
     obj_quat: np.ndarray  # [N, 4]
     obj_vel: np.ndarray  # [N, 3]
     contacts: np.ndarray  # [N, 4]
+    obj_rot: np.ndarray  # [N, 3, 3]
+    anchor_rot: np.ndarray  # [N, 3, 3]
 
 
 class TrackerEnv:
@@ -109,6 +111,7 @@ class TrackerEnv:
         self.last_action = np.zeros((num_envs, self.act_dim))
         self.prev_action = np.zeros((num_envs, self.act_dim))
         self.max_steps = max(1, round(cfg.episode_s / self.dt))
+        self._flatten()
 
     # ----------------------------------------------------------------- state
     def place(self, i: int, clip_id: int, frame: int) -> None:
@@ -185,10 +188,11 @@ class TrackerEnv:
         nb = len(kin.body_ids)
         a = self.act_dim
         shapes = [(n, 3), (n, 3, 3), (n, 3), (n, 3), (n, a), (n, a), (n, nb, 3), (n, nb, 4), (n, 4, 3), (n, 3), (n, 4),
-                  (n, 3), (n, 4)]  # fmt: skip
+                  (n, 3), (n, 4), (n, 3, 3), (n, 3, 3)]  # fmt: skip
         out = Batch(*(np.empty(s) for s in shapes))
         bq, bv, ov = self.base_q, self.base_v, self.obj_dof
         oq = kin.obj_qpos
+        anchor = kin.body_ids[kin.anchor]
         for j, i in enumerate(envs):
             d = self.datas[i]
             out.base_pos[j] = d.qpos[bq : bq + 3]
@@ -204,29 +208,42 @@ class TrackerEnv:
             out.obj_quat[j] = d.qpos[oq + 3 : oq + 7]
             out.obj_vel[j] = d.qvel[ov : ov + 3]
             out.contacts[j] = kin.contacts(out.points[j], out.obj_pos[j], out.obj_quat[j])
+            out.obj_rot[j] = d.xmat[kin.object_id].reshape(3, 3)
+            out.anchor_rot[j] = d.xmat[anchor].reshape(3, 3)
         return out
+
+    def _flatten(self) -> None:
+        """Every clip's reference quantities in one array per key (rows: clip offset + frame),
+        so a batch's reference is one gather per key."""
+        clips, bq, bv = self.clips, self.base_q, self.base_v
+        cat = np.concatenate
+        self._offset = np.concatenate([[0], np.cumsum([len(c) for c in clips])[:-1]]).astype(np.int64)
+        self._length = np.array([len(c) for c in clips], dtype=np.int64)
+        a = self.kin.anchor
+        self._flat = {
+            "q": cat([c.qpos[:, self.qpos_adr] for c in clips]),
+            "qd": cat([c.qvel[:, self.dof_adr] for c in clips]),
+            "base_pos": cat([c.qpos[:, bq : bq + 3] for c in clips]),
+            "base_linvel": cat([c.qvel[:, bv : bv + 3] for c in clips]),
+            "body_pos": cat([c.body_pos for c in clips]),
+            "body_quat": cat([c.body_quat for c in clips]),
+            "points": cat([c.points for c in clips]),
+            "obj_pos": cat([c.obj_pos for c in clips]),
+            "obj_quat": cat([c.obj_quat for c in clips]),
+            "contacts": cat([c.contacts for c in clips]),
+            "anchor_rot": quat_to_mat(cat([c.body_quat[:, a] for c in clips])),
+            "obj_rot": quat_to_mat(cat([c.obj_quat for c in clips])),
+        }
 
     def reference(self, offset: int = 0, envs=None) -> dict[str, np.ndarray]:
         """Reference quantities at each env's frame + ``offset`` (clamped to the clip's end)."""
-        envs = range(self.num_envs) if envs is None else envs
-        rows = [(self.clips[self.clip_id[i]], min(self.frame[i] + offset, len(self.clips[self.clip_id[i]]) - 1))
-                for i in envs]  # fmt: skip
-        bq, bv = self.base_q, self.base_v
-        return {
-            "q": np.stack([c.qpos[k, self.qpos_adr] for c, k in rows]),
-            "qd": np.stack([c.qvel[k, self.dof_adr] for c, k in rows]),
-            "base_pos": np.stack([c.qpos[k, bq : bq + 3] for c, k in rows]),
-            "base_linvel": np.stack([c.qvel[k, bv : bv + 3] for c, k in rows]),
-            "body_pos": np.stack([c.body_pos[k] for c, k in rows]),
-            "body_quat": np.stack([c.body_quat[k] for c, k in rows]),
-            "points": np.stack([c.points[k] for c, k in rows]),
-            "obj_pos": np.stack([c.obj_pos[k] for c, k in rows]),
-            "obj_quat": np.stack([c.obj_quat[k] for c, k in rows]),
-            "contacts": np.stack([c.contacts[k] for c, k in rows]),
-        }
+        envs = np.arange(self.num_envs) if envs is None else np.asarray(envs)
+        c = self.clip_id[envs]
+        rows = self._offset[c] + np.minimum(self.frame[envs] + offset, self._length[c] - 1)
+        return {k: v[rows] for k, v in self._flat.items()}
 
     def at_clip_end(self) -> np.ndarray:
-        return np.array([self.frame[i] >= len(self.clips[self.clip_id[i]]) - 1 for i in range(self.num_envs)])
+        return self.frame >= self._length[self.clip_id] - 1
 
     def label(self, envs=None) -> tuple[np.ndarray, np.ndarray]:
         """The distillation label of each env's current frame and whether it has one.

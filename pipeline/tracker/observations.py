@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from pipeline.tracker.config import TrainTrackerConfig
-from pipeline.tracker.env import Batch, TrackerEnv, quat_to_mat
+from pipeline.tracker.env import Batch, TrackerEnv
 
 
 def _local(rot: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -37,7 +37,7 @@ def observe(env: TrackerEnv, s: Batch, cfg: TrainTrackerConfig, bps: np.ndarray)
         s.qd * ocfg.joint_vel_scale,
         env.last_action,
     ]
-    obj_rot = quat_to_mat(s.obj_quat)
+    obj_rot = s.obj_rot
     parts += [_local(r, s.obj_pos - s.base_pos), _rot6(np.einsum("nji,njk->nik", r, obj_rot)), _local(r, s.obj_vel)]
     if guide:
         parts.append(s.contacts)
@@ -46,9 +46,9 @@ def observe(env: TrackerEnv, s: Batch, cfg: TrainTrackerConfig, bps: np.ndarray)
         parts += [
             ref["q"] - env.home,
             _local(r, ref["base_pos"] - s.base_pos),
-            _rot6(np.einsum("nji,njk->nik", r, quat_to_mat(ref["body_quat"][:, env.kin.anchor]))),
+            _rot6(np.einsum("nji,njk->nik", r, ref["anchor_rot"])),
             _local(r, ref["obj_pos"] - s.base_pos),
-            _rot6(np.einsum("nji,njk->nik", r, quat_to_mat(ref["obj_quat"]))),
+            _rot6(np.einsum("nji,njk->nik", r, ref["obj_rot"])),
         ]
         if guide:
             parts.append(ref["contacts"])

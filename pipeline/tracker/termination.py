@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from pipeline.tracker.config import TerminationConfig
-from pipeline.tracker.env import Batch, TrackerEnv, quat_to_mat
+from pipeline.tracker.env import Batch, TrackerEnv
 
 REASONS = ("object", "hand_contact", "anchor_height", "anchor_ori", "end_effector")
 
@@ -20,8 +20,8 @@ def terminations(env: TrackerEnv, s: Batch, ref: dict[str, np.ndarray], cfg: Ter
     expected = ref["contacts"][:, :2] > 0.5
     env.missing = np.where(expected & (s.contacts[:, :2] < 0.5), env.missing + 1, 0)
     g = np.array([0.0, 0.0, -1.0])
-    g_now = np.einsum("nji,j->ni", quat_to_mat(s.body_quat[:, a]), g)
-    g_ref = np.einsum("nji,j->ni", quat_to_mat(ref["body_quat"][:, a]), g)
+    g_now = np.einsum("nji,j->ni", s.anchor_rot, g)
+    g_ref = np.einsum("nji,j->ni", ref["anchor_rot"], g)
     out = {
         "object": np.linalg.norm(s.obj_pos - ref["obj_pos"], axis=-1) > cfg.object_pos_m,
         "hand_contact": np.any(env.missing > cfg.hand_contact_frames, axis=-1) & contact_guidance,

@@ -901,7 +901,7 @@ train_tracker:
   contact_guidance: true
   num_envs: 16
   policy_hz: 50
-  episode_s: 5.0
+  episode_s: 10.0
   action_scale: 0.25
   num_threads: 1
   resume: true
@@ -965,8 +965,8 @@ train_tracker:
     epochs: 30
     batch_size: 512
     lr: 0.001
-    dagger_rounds: 8
-    dagger_steps: 150
+    dagger_rounds: 12
+    dagger_steps: 200
     dagger_epochs: 3
     dagger_noise: 0.1
   ppo:

@@ -10,14 +10,15 @@ the whole-body controller, all measured in one run.
   (distillation set, distillation, PPO) wall time.
 - ``sets``: train (fit check), held_out (generated demos not trained on) and, when the DiT has
   written samples, dit: clips, success_rate, mpkpe_mm, object_pos_err_cm, contact_f1 of whole
-  clips tracked from their start; ``held_out_after_distill``: the same before PPO.
+  clips tracked from their start; ``held_out_after_distill``: the same before PPO (after the
+  distillation and its DAgger rounds; ``distill.dagger``: failures per round).
 - ``controller_rtf``: simulated s per wall s of one clip tracked by the policy (batch 1,
   inference included) against ``wbc_rtf``, the whole-body controller replaying the same
   demo's recorded actions (benchmarks/generate.py's ``BareController``). Target >= 2x.
 
 Writes benchmarks/results/tracker.json.
 
-    python benchmarks/tracker.py [--clips 30] [--iterations 40] [--artifacts-root DIR]
+    python benchmarks/tracker.py [--clips 30] [--iterations 40] [--dagger-rounds 6] [--artifacts-root DIR]
 """
 
 from __future__ import annotations
@@ -50,8 +51,9 @@ from pipeline.tracker.task import TrackingTask  # noqa: E402
 from pipeline.tracker.train import Trainer  # noqa: E402
 
 
-def _config(task: str, root: Path, clips: int, iterations: int, epochs: int, eval_clips: int):
+def _config(task: str, root: Path, clips: int, iterations: int, epochs: int, eval_clips: int, dagger: int):
     overrides = [f"task={task}", f"artifacts_root={root}", f"train_tracker.references.max_clips={clips}",
+                 f"train_tracker.distill.dagger_rounds={dagger}", "train_tracker.distill.dagger_steps=150",
                  f"train_tracker.ppo.iterations={iterations}", f"train_tracker.distill.epochs={epochs}",
                  f"train_tracker.eval.clips={eval_clips}", f"train_tracker.eval.train_clips={eval_clips}",
                  "train_tracker.num_threads=1"]  # fmt: skip
@@ -110,9 +112,9 @@ def _strip(m: dict) -> dict:
     return {k: v for k, v in m.items() if k != "per_clip"}
 
 
-def bench(task: str, root: Path, clips: int, iterations: int, epochs: int, eval_clips: int) -> dict:
+def bench(task: str, root: Path, clips: int, iterations: int, epochs: int, eval_clips: int, dagger: int) -> dict:
     torch.set_num_threads(1)
-    cfg = _config(task, root, clips, iterations, epochs, eval_clips)
+    cfg = _config(task, root, clips, iterations, epochs, eval_clips, dagger)
     tc = cfg.train_tracker
     episodes = getattr(ArtifactPaths(resolve(cfg.artifacts_root), task), tc.references.source_stage).episodes
     t0 = time.perf_counter()
@@ -142,7 +144,7 @@ def bench(task: str, root: Path, clips: int, iterations: int, epochs: int, eval_
         "ppo": {k: result.ppo[k] for k in ("iterations", "samples", "wall_s")},
         "distill": result.distill,
         "library_load_s": load_s,
-        "held_out_after_distill": _strip(distilled),
+        "held_out_after_distill": _strip(distilled),  # distillation + DAgger, before PPO
         "sets": sets,
         **ctl,
         "dit_samples": "dit" in lib.sets,
@@ -163,10 +165,19 @@ def main() -> None:
     ap.add_argument("--iterations", type=int, default=40, help="PPO iterations")
     ap.add_argument("--epochs", type=int, default=10, help="distillation epochs")
     ap.add_argument("--eval-clips", type=int, default=10, help="clips tracked per set")
+    ap.add_argument("--dagger-rounds", type=int, default=6, help="DAgger rounds after the distillation")
     ap.add_argument("--artifacts-root", default="artifacts", help="where <task>/generate_demos/episodes are")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "tracker.json"))
     args = ap.parse_args()
-    r = bench(args.task, Path(args.artifacts_root), args.clips, args.iterations, args.epochs, args.eval_clips)
+    r = bench(
+        args.task,
+        Path(args.artifacts_root),
+        args.clips,
+        args.iterations,
+        args.epochs,
+        args.eval_clips,
+        args.dagger_rounds,
+    )
     h = r["sets"]["held_out"]
     print(f"{args.task}: env {r['env_steps_per_s']:.0f} physics steps/s vs raw {r['raw_steps_per_s']:.0f} "
           f"(ratio {r['env_to_raw']:.2f}); PPO {r['samples_per_s']:.0f} samples/s; held-out success "

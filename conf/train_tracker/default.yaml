@@ -1,6 +1,6 @@
 # Contact-aware whole-body tracker (pipeline/tracker; docs/tracker.md): reference HOI clips
 # executed by a learned policy in MuJoCo physics. CPU setting: distillation of the recorded
-# whole-body controller, then PPO (~50 min on one core of this machine).
+# whole-body controller (+ DAgger rounds), then PPO (~40 min on this shared 2-core machine).
 # Outputs: artifacts/<task>/train_tracker/ (checkpoint.pt, dvclive/, metrics.json, episodes/).
 references:
   source_stage: generate_demos  # artifacts/<task>/generate_demos/episodes: the training clips
@@ -19,7 +19,7 @@ references:
 contact_guidance: true          # false: no contact terms in observation, reward or termination
 num_envs: 16
 policy_hz: 50                   # 10 physics steps (500 Hz) per action
-episode_s: 5.0                  # training episodes: from a sampled clip time, at most this long
+episode_s: 10.0                 # training episodes: from a sampled clip time, at most this long
 action_scale: 0.25              # joint target = reference + 0.25 * effort / kp * action (mjlab)
 num_threads: 1
 resume: true
@@ -59,8 +59,8 @@ distill:
   epochs: 30
   batch_size: 512
   lr: 1.0e-3
-  dagger_rounds: 8
-  dagger_steps: 150
+  dagger_rounds: 12
+  dagger_steps: 200
   dagger_epochs: 3
   dagger_noise: 0.1
 ppo:

@@ -73,6 +73,17 @@ run() {
         $PY benchmarks/dit.py --tasks "${DIT_TASKS[@]}" --artifacts-root "$DIT_ARTIFACTS"
         $PY benchmarks/dit.py --default-run --artifacts-root "$DIT_ARTIFACTS"
       fi ;;
+    # ~10 min on one idle core: tracker env vs raw physics, distillation + 6 DAgger rounds + 40
+    # PPO iterations on 30 box_lift demos, tracking of held-out demos, tracker vs whole-body
+    # controller; reads $TRACKER_ARTIFACTS/box_lift/generate_demos/episodes (default: $DIT_ARTIFACTS)
+    tracker)
+      dit_episodes
+      if [[ -n "${QUICK:-}" ]]; then
+        $PY benchmarks/tracker.py --clips 3 --iterations 2 --epochs 1 --eval-clips 1 --dagger-rounds 1 \
+          --artifacts-root "${TRACKER_ARTIFACTS:-$DIT_ARTIFACTS}" $(out tracker)
+      else
+        $PY benchmarks/tracker.py --artifacts-root "${TRACKER_ARTIFACTS:-$DIT_ARTIFACTS}"
+      fi ;;
     *)  # no entry here: the command its committed result records, else the script's defaults
       if [[ ! -f benchmarks/$name.py ]]; then echo "unknown benchmark '$name'" >&2; exit 2; fi
       local recorded
@@ -88,7 +99,7 @@ run() {
   echo "== $name: $((SECONDS - t0)) s"
 }
 
-ALL=(sim_step collision locomotion reach source_demos generate dit)
+ALL=(sim_step collision locomotion reach source_demos generate dit tracker)
 for f in benchmarks/results/*.json; do  # results of benchmarks added since (see the fallback above)
   stem=$(basename "$f" .json)
   [[ " ${ALL[*]} " == *" $stem "* ]] || ALL+=("$stem")

@@ -68,3 +68,16 @@ def test_nan_in_a_reference(monkeypatch, source, library, tracker_cfg):
     monkeypatch.setattr(references, "read_streams", with_nan)
     with pytest.raises(ArtifactError, match=r"episode_000000.mcap.*NaN.*sample 3"):
         _load(source, library, tracker_cfg)
+
+
+def test_kinematic_clip_without_velocities_or_torques(tmp_path, source, library, tracker_cfg):
+    """A DiT sample or import records qpos only: velocities by finite differences, the grasp
+    from the hand contact labels, no distillation labels."""
+    path = _variant(tmp_path, source, "kinematic.mcap", lambda n, d: (n, d))
+    clip = _load(path, library, tracker_cfg)
+    sim = _load(source, library, tracker_cfg)
+    assert clip.torque is None
+    np.testing.assert_array_equal(clip.grasp, clip.contacts[:, :2])
+    np.testing.assert_allclose(clip.qpos, sim.qpos)
+    # the standing robot barely moves: finite-difference velocities stay close to the recorded ones
+    assert np.max(np.abs(clip.qvel - sim.qvel)) < 0.5

@@ -425,8 +425,9 @@ stages:
           y: loss
           title: train_policy training loss (flow / diffusion / ACT loss, normalized)
   evaluate:
-    # Closed-loop rollouts of evaluate.policy (docs/evaluate.md). The default, replay, plays
-    # generate_demos' trials back: the harness check (its PSR is the generation success).
+    # Closed-loop rollouts of evaluate.policy (docs/evaluate.md): by default the policy
+    # train_policy trained (evaluate.policy follows train_policy.policy); `-S evaluate.policy=replay`
+    # plays generate_demos' trials back, the harness check (its PSR is the generation success).
     cmd: python -m stages.evaluate --params params.yaml
     deps:
       - pipeline/__init__.py
@@ -456,6 +457,7 @@ stages:
       - stages/runner.py
       - assets/g1
       - artifacts/${task.name}/generate_demos/trials
+      - artifacts/${task.name}/train_policy/${train_policy.policy}/pretrained_model
     params:
       - artifacts_root
       - task.name

@@ -991,7 +991,7 @@ train_tracker:
     max_s: 30.0
     write_episodes: 3
 evaluate:
-  policy: replay
+  policy: flow
   checkpoint: null
   episodes: 20
   first_episode: 0
@@ -999,6 +999,11 @@ evaluate:
   num_workers: 1
   device: cpu
   allow_other_task: false
+  execution:
+    mode: receding
+    ensemble_coeff: 0.01
+    grasp_threshold: 0.5
+    stand_threshold: 0.03
   video:
     count: 2
     cameras:

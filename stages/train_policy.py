@@ -6,7 +6,8 @@ default), through LeRobot's factory, and write it in LeRobot's format.
 
 Outputs (artifacts/<task>/train_policy/<policy>/): pretrained_model/ (config.json,
 model.safetensors, policy_preprocessor.json, policy_postprocessor.json + their state files),
-best_model/ (lowest held-out loss), training_state.pt (resume), dvclive/, metrics.json.
+best_model/ (lowest held-out loss), training_state.pt (resume), dvclive/, metrics.json (with
+the open-loop check of the last model on the held-out episodes, pipeline/policy/open_loop.py).
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ from pipeline.errors import HoiforgeError
 from pipeline.policy.build import export, fingerprint, policy_config
 from pipeline.policy.data import BatchSampler, load_policy_data
 from pipeline.policy.factory import make_policy_and_processors, policy_type
+from pipeline.policy.open_loop import open_loop
+from pipeline.policy.runtime import CHUNK_FROM_OBSERVATION, LoadedPolicy
 from pipeline.policy.training import TrainSettings, train
 from pipeline.robot.action import ACTION_DIM
 from stages.runner import run_stage
@@ -60,6 +63,12 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     if result.best_step is None:  # no held-out episodes: the last model is the best known
         export(policy, pre, post, out.best_model)
     final = result.losses[-1][1] if result.losses else None
+    check = None  # the last model's chunks against the held-out episodes' recorded actions
+    if n_val and pcfg.type in CHUNK_FROM_OBSERVATION:
+        policy.eval()
+        check = open_loop(LoadedPolicy(policy, pre, post, out.pretrained_model), data,
+                          list(range(n_train, data.num_episodes)), tc.camera, pcfg.n_action_steps,
+                          seed=cfg.seed).as_dict()  # fmt: skip
     params = sum(p.numel() for p in policy.parameters())
     print(f"train_policy: {tc.policy} ({kind}, {params / 1e6:.2f} M parameters), {result.steps} steps "
           f"(resumed at {result.resumed_from}) in {result.wall_s:.0f} s, loss {final}")  # fmt: skip
@@ -72,6 +81,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
                   "best_val_loss": result.best_val},
         "chunk": {"size": getattr(pcfg, "chunk_size", getattr(pcfg, "horizon", None)),
                   "executed": pcfg.n_action_steps},
+        "open_loop": check,
     })  # fmt: skip
 
 

@@ -25,6 +25,9 @@ from pipeline.errors import ConfigError
 from pipeline.robot.action import ACTION_DIM
 
 STATE_KEY, IMAGE_PREFIX, TASK_KEY = "observation.state", "observation.images.", "task"
+EXECUTION_MODES = ("receding", "ensemble")
+# The hybrid action's walk command and grasp signals (pipeline/robot/action.py).
+WALK, GRASP = slice(17, 20), slice(21, 23)
 
 
 class Policy(Protocol):
@@ -98,9 +101,18 @@ class ReplayPolicy:
 
 class CheckpointPolicy:
     """A LeRobot ``pretrained_model/`` folder; its declared inputs must be what the harness
-    gives (the 70-D state, dataset-sized cameras) and its output the 23-D hybrid action."""
+    gives (the 70-D state, dataset-sized cameras) and its output the 23-D hybrid action.
 
-    def __init__(self, path: Path, kind: str, device: str, state_dim: int, image_hw: tuple[int, int]):
+    ``execution`` (``evaluate.execution``): ``receding`` runs the policy's own action queue;
+    ``ensemble`` predicts a chunk every step and returns the temporal ensemble of the chunks
+    for this step (LeRobot's ``ACTTemporalEnsembler``, in the dataset's units: the
+    unnormalisation is affine, so this is the mean of the normalised actions too). The action
+    is then put back on the values the demos hold: grasp signals snapped to 0 / 1 at
+    ``grasp_threshold``, a walk command with every component below ``stand_threshold`` zeroed.
+    """
+
+    def __init__(self, path: Path, kind: str, device: str, state_dim: int, image_hw: tuple[int, int],
+                 execution=None):  # fmt: skip
         import torch
 
         from pipeline.policy.runtime import load_policy
@@ -133,10 +145,27 @@ class CheckpointPolicy:
                 raise ArtifactError(where, f"input_features.{key}: an observation the harness does not provide")
         if STATE_KEY not in cfg.input_features:
             raise ArtifactError(where, f"input_features has no {STATE_KEY}")
+        self.mode = execution.mode if execution is not None else "receding"
+        self.grasp_threshold = execution.grasp_threshold if execution is not None else None
+        self.stand_threshold = execution.stand_threshold if execution is not None else None
+        self.ensembler = None
+        if self.mode == "ensemble":
+            from pipeline.policy import runtime
+
+            if self.inner.type not in runtime.CHUNK_FROM_OBSERVATION:
+                raise ConfigError(f"evaluate.execution.mode: ensemble needs a policy that predicts from the current "
+                                  f"observation ({', '.join(runtime.CHUNK_FROM_OBSERVATION)}), not "
+                                  f"'{self.inner.type}'")  # fmt: skip
+            from lerobot.policies.act.modeling_act import ACTTemporalEnsembler
+
+            chunk = getattr(cfg, "chunk_size", None) or cfg.horizon
+            self.ensembler = ACTTemporalEnsembler(execution.ensemble_coeff, chunk)
 
     def reset(self, episode: int, seed: int) -> None:
         self._torch.manual_seed(seed)  # sampling policies (diffusion, flow) repeat per seed
         self.inner.reset()
+        if self.ensembler is not None:
+            self.ensembler.reset()
 
     def select_action(self, obs: dict) -> np.ndarray:
         torch = self._torch
@@ -144,10 +173,20 @@ class CheckpointPolicy:
         for cam in self.cameras:
             img = torch.from_numpy(np.ascontiguousarray(obs[IMAGE_PREFIX + cam]))
             batch[IMAGE_PREFIX + cam] = img.permute(2, 0, 1)[None].float() / 255.0
-        return self.inner.select_action(batch)[0].numpy().astype(np.float64)
+        if self.ensembler is not None:
+            action = self.ensembler.update(self.inner.predict_chunk(batch))
+        else:
+            action = self.inner.select_action(batch)
+        a = action[0].numpy().astype(np.float64)
+        if self.grasp_threshold is not None:
+            a[GRASP] = (a[GRASP] >= self.grasp_threshold).astype(np.float64)
+        if self.stand_threshold is not None and np.all(np.abs(a[WALK]) < self.stand_threshold):
+            a[WALK] = 0.0
+        return a
 
     def describe(self) -> dict:
-        return {"type": self.inner.type, "checkpoint": display_path(self.path)}
+        return {"type": self.inner.type, "checkpoint": display_path(self.path), "execution": self.mode,
+                "grasp_threshold": self.grasp_threshold, "stand_threshold": self.stand_threshold}  # fmt: skip
 
 
 def trained_task(path: Path) -> str | None:
@@ -189,9 +228,8 @@ def _checkpoint(kind: str) -> PolicyFactory:
             what = f"trained on task '{task}'" if task else "names no training task"
             raise ArtifactError(path, f"{what}, evaluating '{cfg.task.name}' needs evaluate.allow_other_task=true")
         render = cfg.generate_demos.render
-        return CheckpointPolicy(
-            path, kind, ev.device, len(state_names(scene.robot.joint_names)), (render.image_height, render.image_width)
-        )
+        return CheckpointPolicy(path, kind, ev.device, len(state_names(scene.robot.joint_names)),
+                                (render.image_height, render.image_width), ev.execution)  # fmt: skip
 
     return make
 

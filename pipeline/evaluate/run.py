@@ -17,6 +17,7 @@ from pipeline.artifacts.atomic import atomic_path, write_json_atomic, write_text
 from pipeline.artifacts.paths import ArtifactPaths, EvaluatePaths
 from pipeline.errors import ConfigError
 from pipeline.evaluate.harness import REASONS, EpisodeResult, Harness
+from pipeline.evaluate.policies import EXECUTION_MODES
 
 _WORKER: dict = {}
 
@@ -39,6 +40,14 @@ def check_config(cfg) -> None:
         raise ConfigError(f"evaluate.video.cameras: {unknown[0]} is not one of {sorted(cfg.robot.cameras)}")
     if ev.video.width % 2 or ev.video.height % 2:
         raise ConfigError("evaluate.video: width and height must be even (H.264)")
+    if ev.execution.mode not in EXECUTION_MODES:
+        raise ConfigError(f"evaluate.execution.mode: '{ev.execution.mode}' is not one of {list(EXECUTION_MODES)}")
+    g = ev.execution.grasp_threshold
+    if g is not None and not 0.0 < g <= 1.0:
+        raise ConfigError(f"evaluate.execution.grasp_threshold: {g}, must be in (0, 1] (or null: as predicted)")
+    st = ev.execution.stand_threshold
+    if st is not None and st < 0:
+        raise ConfigError(f"evaluate.execution.stand_threshold: {st} is negative (null: as predicted)")
 
 
 def _init_worker(cfg, paths, staging: str) -> None:

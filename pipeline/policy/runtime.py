@@ -15,6 +15,10 @@ import torch
 
 from pipeline.artifacts.errors import ArtifactError, require_dir
 
+# The policy types whose chunk follows from the current observation alone (``predict_chunk``);
+# LeRobot's diffusion policy also needs the previous ones its queue holds.
+CHUNK_FROM_OBSERVATION = ("flow", "hoi_groot", "act")
+
 
 class LoadedPolicy:
     """A policy with its processors: ``select_action`` takes raw observations (dataset units,
@@ -41,6 +45,15 @@ class LoadedPolicy:
         obs = self.preprocessor(dict(batch))
         action = self.policy.select_action(obs)
         return self.postprocessor(action).to("cpu", torch.float32)
+
+    @torch.no_grad()
+    def predict_chunk(self, batch: dict) -> torch.Tensor:
+        """The whole next chunk from one observation (``batch`` as for ``select_action``), in
+        the dataset's units: [B, chunk_size, action_dim]. Leaves the action queue alone. For
+        the types in ``CHUNK_FROM_OBSERVATION``."""
+        obs = self.preprocessor(dict(batch))
+        chunk = self.policy.predict_action_chunk(obs)
+        return self.postprocessor(chunk).to("cpu", torch.float32)
 
 
 def load_policy(path: str | Path, device: str = "cpu") -> LoadedPolicy:

@@ -92,6 +92,10 @@ def test_every_policy_type_trains_into_lerobot_layout(artifacts_with_dataset, ch
     metrics = json.loads(out.metrics.read_text())
     assert metrics["train"]["steps"] == 4 and metrics["data"]["episodes"] == {"train": 2, "held_out": 1}
     assert metrics["train"]["best_val_loss"] is not None
+    check = metrics["open_loop"]  # the held-out episode, open loop (not for diffusion's observation history)
+    assert (check is None) == (choice == "diffusion")
+    if check is not None:
+        assert check["episodes"] == [2] and check["chunks"] > 0 and check["upper_body_mae"] > 0
     assert (out.live / "plots" / "metrics" / "train" / "loss.tsv").is_file()
     policy = load_policy(out.pretrained_model)
     policy.reset()

@@ -292,6 +292,8 @@ def test_dvc_yaml_evaluate_and_report_follow_the_artifact_contract():
 
     stage = dvc["evaluate"]
     assert rel(paths.generate_demos.trials) in stage["deps"]
+    # the DAG: evaluate rolls out what train_policy trained
+    assert rel(paths.train_policy.policy("${train_policy.policy}").pretrained_model) in stage["deps"]
     assert names(stage["outs"]) == [rel(ev.episodes), rel(ev.videos), rel(ev.eval_info)]
     assert names(stage["metrics"]) == [rel(ev.metrics)]
     assert names(stage["plots"]) == [rel(ev.plots)]

@@ -19,6 +19,7 @@ from pipeline.evaluate.run import evaluate
 from pipeline.generate.run import prepare_trials_dir, run_trials
 from stages import generate_demos
 from tests.conftest import load_config, run_in
+from tests.pipeline.evaluate.checkpoints import write_act_checkpoint
 
 TASK = "push_button"
 TRIALS = 2
@@ -39,8 +40,11 @@ def generated(annotated_root):
 
 
 def _cfg(root, *overrides):
+    """The smoke config for ``root``; the replay policy unless ``overrides`` name one (the
+    default, train_policy's, needs a trained checkpoint)."""
     task = [] if any(o.startswith("task=") for o in overrides) else [f"task={TASK}"]
-    return load_config(*task, "profile=smoke", f"artifacts_root={root}", *overrides)
+    policy = [] if any(o.startswith("evaluate.policy=") for o in overrides) else ["evaluate.policy=replay"]
+    return load_config(*task, "profile=smoke", f"artifacts_root={root}", *policy, *overrides)
 
 
 def test_replay_success_is_generation_success(generated):
@@ -97,33 +101,9 @@ def test_rollouts_do_not_depend_on_workers(generated):
 
 @pytest.fixture(scope="module")
 def act_checkpoint(tmp_path_factory):
-    """A real (untrained, tiny) LeRobot ACT checkpoint with its processors, for push_button's
-    smoke dataset layout: 70-D state, 64x64 ego camera, 23-D action."""
-    import torch
-    from lerobot.configs.types import FeatureType, PolicyFeature
-    from lerobot.policies.act.configuration_act import ACTConfig
-    from lerobot.policies.act.modeling_act import ACTPolicy
-    from lerobot.policies.factory import make_pre_post_processors
-
-    out = tmp_path_factory.mktemp("act") / "pretrained_model"
-    cfg = ACTConfig(
-        input_features={"observation.state": PolicyFeature(FeatureType.STATE, (70,)),
-                        "observation.images.ego": PolicyFeature(FeatureType.VISUAL, (3, 64, 64))},
-        output_features={"action": PolicyFeature(FeatureType.ACTION, (23,))},
-        chunk_size=5, n_action_steps=5, dim_model=32, n_heads=2, dim_feedforward=64, n_encoder_layers=1,
-        n_decoder_layers=1, use_vae=False, pretrained_backbone_weights=None, device="cpu",
-    )  # fmt: skip
-    torch.manual_seed(0)
-    policy = ACTPolicy(cfg)
-    stats = {"observation.state": {"mean": torch.zeros(70), "std": torch.ones(70)},
-             "observation.images.ego": {"mean": torch.zeros(3, 1, 1), "std": torch.ones(3, 1, 1)},
-             # small actions around the home pose's targets: the robot stands for the short rollout
-             "action": {"mean": torch.zeros(23), "std": torch.full((23,), 1e-3)}}  # fmt: skip
-    pre, post = make_pre_post_processors(cfg, dataset_stats=stats)
-    for part in (policy, pre, post):
-        part.save_pretrained(out)
-    (out / "train_config.json").write_text(json.dumps({"dataset": {"repo_id": f"hoiforge/{TASK}_generate_demos"}}))
-    return out
+    """A real (untrained, tiny) LeRobot ACT checkpoint for push_button's smoke dataset layout;
+    small actions around the home pose's targets: the robot stands for the short rollout."""
+    return write_act_checkpoint(tmp_path_factory.mktemp("act") / "pretrained_model", TASK, action_std=1e-3)
 
 
 def test_lerobot_checkpoint_runs_closed_loop(generated, act_checkpoint):
@@ -149,10 +129,11 @@ def test_lerobot_checkpoint_runs_closed_loop(generated, act_checkpoint):
          "input_features.observation.images.ego has shape (3, 64, 64)"),
         (["task=box_lift", "evaluate.policy=act", "CKPT"], "trained on task 'push_button'"),
         (["evaluate.video.cameras=[nope]"], "evaluate.video.cameras: nope"),
+        (["evaluate.execution.mode=nope"], "evaluate.execution.mode: 'nope' is not one of"),
         ([f"evaluate.episodes={TRIALS + 1}"], f"generate_demos did not run trial {TRIALS}"),
     ],
     ids=["unknown-policy", "zero-episodes", "missing-checkpoint", "other-type", "other-image-size", "other-task",
-         "unknown-camera", "past-the-trials"],
+         "unknown-camera", "bad-execution", "past-the-trials"],
 )  # fmt: skip
 def test_bad_input_is_one_line_and_writes_nothing(generated, act_checkpoint, tmp_path, overrides, fragment):
     root, _ = generated

@@ -73,7 +73,14 @@ def test_repro_then_noop(repo):
     summary = json.loads((repo / "artifacts/box_lift/train_dit/metrics.json").read_text())
     assert summary["data"]["episodes"] == {"box_lift": {"train": 1, "held_out": 1}}
     assert {"model", "nearest_neighbour", "mean_trajectory"} <= set(summary["tasks"]["box_lift"])
-    # The replay policy in closed loop succeeds exactly where generation did (the harness check).
+    # The DAG evaluates the policy train_policy trained (the smoke profile's: a few steps, so
+    # its success is not asserted), in closed loop from that pretrained_model/.
+    trained = json.loads((repo / "artifacts/box_lift/evaluate/flow/eval_info.json").read_text())
+    assert trained["policy"]["type"] == "flow" and trained["episodes"] == 2
+    assert trained["policy"]["checkpoint"].endswith("train_policy/flow/pretrained_model")
+    # The replay policy in closed loop succeeds exactly where generation did (the harness check),
+    # run by hand beside the DAG.
+    run_in(repo, PY, "-m", "stages.evaluate", "profile=smoke", "evaluate.policy=replay", check=True)
     info = json.loads((repo / "artifacts/box_lift/evaluate/replay/eval_info.json").read_text())
     trials = [json.loads((repo / f"artifacts/box_lift/generate_demos/trials/trial_{i:06d}.json").read_text())
               for i in range(info["episodes"])]  # fmt: skip

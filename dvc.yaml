@@ -254,6 +254,48 @@ stages:
           x: trial
           y: sim_s
           title: Simulated seconds per generation trial
+  export_groot:
+    # The dataset in Isaac-GR00T's LeRobot v2.1 layout + meta/modality.json, for fine-tuning
+    # GR00T N1.6 on a GPU (docs/policy.md). Not a dependency of any stage.
+    cmd: python -m stages.export_groot --params params.yaml
+    deps:
+      - pipeline/__init__.py
+      - pipeline/artifacts
+      - pipeline/checks.py
+      - pipeline/config
+      - pipeline/control
+      - pipeline/dataset
+      - pipeline/errors.py
+      - pipeline/evaluate/__init__.py
+      - pipeline/evaluate/config.py
+      - pipeline/generate/config.py
+      - pipeline/hoi
+      - pipeline/native_logs.py
+      - pipeline/paths.py
+      - pipeline/policy/__init__.py
+      - pipeline/policy/config.py
+      - pipeline/report/__init__.py
+      - pipeline/report/config.py
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/skills/config.py
+      - pipeline/sources/config.py
+      - pipeline/spatial.py
+      - pipeline/task
+      - pipeline/tracker/__init__.py
+      - pipeline/tracker/config.py
+      - stages/export_groot.py
+      - stages/runner.py
+      - artifacts/${task.name}/${export_groot.source_stage}/lerobot
+    params:
+      - artifacts_root
+      - task.name
+      - export_groot
+    outs:
+      - artifacts/${task.name}/export_groot/gr00t_lerobot
+    metrics:
+      - artifacts/${task.name}/export_groot/stats.json:
+          cache: false
   train_dit:
     # One DiT on the selected task's episodes (train_dit.source_stage) plus
     # train_dit.extra_sources; DVC tracks the selected task's episodes only (docs/hoi.md).

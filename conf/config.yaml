@@ -10,6 +10,7 @@ defaults:
   - source_demo: default
   - annotate_skills: default
   - generate_demos: default
+  - export_groot: default
   - train_dit: default
   - train_policy: default
   - train_tracker: default

@@ -205,6 +205,21 @@ class GeneratePaths:
 
 
 @dataclass(frozen=True)
+class ExportGrootPaths:
+    """``artifacts/<task>/export_groot/``: a dataset in Isaac-GR00T's LeRobot v2.1 layout."""
+
+    root: Path
+
+    @property
+    def dataset(self) -> Path:
+        return self.root / "gr00t_lerobot"
+
+    @property
+    def stats(self) -> Path:
+        return self.root / "stats.json"
+
+
+@dataclass(frozen=True)
 class EvaluatePaths:
     """``artifacts/<task>/evaluate/<policy>/``: one policy's closed-loop evaluation."""
 
@@ -303,6 +318,10 @@ class ArtifactPaths:
     @property
     def generate_demos(self) -> GeneratePaths:
         return GeneratePaths(self.task_root / "generate_demos")
+
+    @property
+    def export_groot(self) -> ExportGrootPaths:
+        return ExportGrootPaths(self.task_root / "export_groot")
 
     def evaluate(self, policy: str) -> EvaluatePaths:
         return EvaluatePaths(self.task_root / "evaluate" / policy)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from omegaconf import MISSING
 
 from pipeline.control.config import ControlConfig, SceneCheckConfig
-from pipeline.dataset.config import RenderConfig
+from pipeline.dataset.config import ExportGrootConfig, RenderConfig
 from pipeline.evaluate.config import EvaluateConfig
 from pipeline.generate.config import GenerateConfig
 from pipeline.hoi.config import TrainDitConfig
@@ -43,6 +43,7 @@ class RootConfig:
     source_demo: SourceDemoConfig = field(default_factory=SourceDemoConfig)
     annotate_skills: AnnotateSkillsConfig = field(default_factory=AnnotateSkillsConfig)
     generate_demos: GenerateConfig = field(default_factory=GenerateConfig)
+    export_groot: ExportGrootConfig = field(default_factory=ExportGrootConfig)
     train_dit: TrainDitConfig = field(default_factory=TrainDitConfig)
     train_policy: TrainPolicyConfig = field(default_factory=TrainPolicyConfig)
     train_tracker: TrainTrackerConfig = field(default_factory=TrainTrackerConfig)

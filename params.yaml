@@ -718,6 +718,9 @@ generate_demos:
     image_height: 128
     image_width: 128
     use_videos: true
+export_groot:
+  source_stage: generate_demos
+  vcodec: libx264
 train_dit:
   group: box_lift
   source_stage: generate_demos

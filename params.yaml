@@ -882,7 +882,7 @@ train_tracker:
     max_clips: 0
     holdout_every: 3
     extra_sets:
-      dit: artifacts/box_lift/train_dit/eval/box_lift/samples
+      dit: box_lift/train_dit/eval/box_lift/samples
     hand_contact_m: 0.05
     foot_contact_m: 0.02
     anchor_body: pelvis

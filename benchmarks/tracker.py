@@ -116,9 +116,10 @@ def bench(task: str, root: Path, clips: int, iterations: int, epochs: int, eval_
     torch.set_num_threads(1)
     cfg = _config(task, root, clips, iterations, epochs, eval_clips, dagger)
     tc = cfg.train_tracker
-    episodes = getattr(ArtifactPaths(resolve(cfg.artifacts_root), task), tc.references.source_stage).episodes
+    root = resolve(cfg.artifacts_root)
+    episodes = getattr(ArtifactPaths(root, task), tc.references.source_stage).episodes
     t0 = time.perf_counter()
-    lib = build_library(cfg, episodes, extra_set_folders(tc))
+    lib = build_library(cfg, episodes, extra_set_folders(tc, root))
     load_s = time.perf_counter() - t0
     speed = throughput(lib, tc)
     distilled: dict = {}

@@ -30,7 +30,7 @@ def run(cfg: RootConfig, paths: ArtifactPaths) -> None:
     out = paths.train_tracker
     source = ArtifactPaths(paths.root, cfg.task.name)
     episodes = getattr(source, tc.references.source_stage).episodes
-    lib = build_library(cfg, episodes, extra_set_folders(tc))
+    lib = build_library(cfg, episodes, extra_set_folders(tc, paths.root))
     fp = checkpoint_fingerprint(tc, lib, cfg.seed, cfg.task_digest)
     trainer = Trainer(lib, tc, cfg.seed, out.checkpoint, out.live, fp)
     distilled: dict = {}

@@ -6,10 +6,10 @@ references:
   source_stage: generate_demos  # artifacts/<task>/generate_demos/episodes: the training clips
   max_clips: 0                  # 0: all
   holdout_every: 3              # episodes 2, 5, 8, ... are held out (evaluation only)
-  # More evaluation sets, name -> folder of MCAP episodes (skipped while the folder is empty),
-  # e.g. the DiT's generated samples.
+  # More evaluation sets, name -> folder of MCAP episodes relative to artifacts_root (skipped
+  # while the folder is empty), e.g. the DiT's generated samples.
   extra_sets:
-    dit: ${artifacts_root}/${task.name}/train_dit/eval/${task.name}/samples
+    dit: ${task.name}/train_dit/eval/${task.name}/samples
   hand_contact_m: 0.05          # as train_dit.data: palm within 5 cm of the object surface
   foot_contact_m: 0.02          # lowest sole point below 2 cm
   anchor_body: pelvis

@@ -11,7 +11,6 @@ from tqdm import tqdm
 
 from pipeline.hoi.bps import basis_points, bps_encode
 from pipeline.hoi.geometry import object_body_of, object_shape
-from pipeline.paths import resolve
 from pipeline.sim.scene import Scene, build_scene
 from pipeline.tracker.config import TrainTrackerConfig
 from pipeline.tracker.references import Clip, ReferenceKinematics, episode_paths, load_clip, split_held_out
@@ -55,11 +54,12 @@ def build_library(root_cfg, episodes: Path, extra: dict[str, Path] | None = None
     return lib
 
 
-def extra_set_folders(tc: TrainTrackerConfig) -> dict[str, Path]:
-    """The configured extra evaluation sets that exist (a DiT that has not run yet has none)."""
+def extra_set_folders(tc: TrainTrackerConfig, artifacts_root: Path) -> dict[str, Path]:
+    """The configured extra evaluation sets that exist (a DiT that has not run yet has none).
+    Folders are relative to ``artifacts_root``, so the recorded config names no machine path."""
     out = {}
     for name, folder in tc.references.extra_sets.items():
-        p = resolve(folder)
+        p = artifacts_root / folder
         if p.is_dir() and any(p.glob("*.mcap")):
             out[name] = p
     return out

@@ -103,8 +103,13 @@ def test_conf_change_reruns_only_the_stages_that_read_it(repo):
     commit(repo, "smaller images")
 
 
+# Every stage but train_tracker: the tracker needs a free-jointed interaction object, and
+# push_button's button is part of a fixture (docs/tracker.md, "Limits").
+NO_TRACKER = ["scene_check", "render_dataset", "export_groot", "train_dit", "evaluate", "report"]
+
+
 def test_exp_run_set_param_task(repo):
-    proc = run_in(repo, DVC, "exp", "run", "-S", "task=push_button", "-S", "profile=smoke", check=True)
+    proc = run_in(repo, DVC, "exp", "run", *NO_TRACKER, "-S", "task=push_button", "-S", "profile=smoke", check=True)
     assert {"scene_check", "render_dataset", "train_dit"} <= ran(proc)
     assert (repo / "artifacts/push_button/train_dit/checkpoint.pt").is_file()
     metrics = json.loads((repo / "artifacts/push_button/scene_check/metrics.json").read_text())
